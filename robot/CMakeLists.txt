@@ -1,0 +1,36 @@
+# robot: the Solo-12 model (URDF → immutable Model) and our rigid-body algorithms.
+# The bottom layer: depends on Eigen and urdfdom only.
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # urdfdom's XML parser, for error locations
+
+function(solo_robot_library name)
+  add_library(${name} ${ARGN}
+    src/spatial.cpp
+    src/model.cpp
+    src/kinematics.cpp
+    src/dynamics.cpp
+    src/centroidal.cpp
+    src/configuration.cpp
+    src/solo12.cpp)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(${name}
+    PUBLIC Eigen3::Eigen
+    PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} PkgConfig::TINYXML solo_warnings)
+  target_compile_definitions(${name} PUBLIC SOLO_MODELS_DIR="${SOLO_MODELS_DIR}")
+endfunction()
+
+solo_robot_library(robot)
+add_library(solo::robot ALIAS robot)
+
+# The same sources with Eigen's run-time allocation guard compiled in, for the no-malloc test.
+if(SOLO_BUILD_TESTS)
+  solo_robot_library(robot_nomalloc STATIC EXCLUDE_FROM_ALL)
+  # The guard is an eigen_assert, compiled out by NDEBUG: keep the asserts on (and Eigen's bounds checks).
+  target_compile_definitions(robot_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(robot_nomalloc PUBLIC -UNDEBUG)
+endif()
+
+add_executable(solo12_model_summary tools/model_summary.cpp)
+target_link_libraries(solo12_model_summary PRIVATE robot solo_warnings)

@@ -1,0 +1,36 @@
+#pragma once
+// Facts of the Solo-12 quadruped used throughout the project (the URDF holds the rest).
+#include <array>
+#include <string>
+
+#include "robot/algorithms.hpp"
+
+namespace robot::solo12 {
+
+inline constexpr int kLegs = 4;
+/// Leg order everywhere in the project.
+inline const std::array<std::string, kLegs> kLegNames = {"FL", "FR", "HL", "HR"};
+/// Radius of the foot sphere (m); the FOOT frame is at its centre.
+inline constexpr double kFootRadius = 0.0155;
+/// IMU position in the base frame (m).
+inline const Vector3 kImuPosition(0.1163, 0.0, 0.02);
+
+/// The project's Solo-12 URDF (robot/models/solo12.urdf in the source tree).
+std::string defaultUrdfPath();
+/// loadUrdfModel(defaultUrdfPath()), checked to be a Solo-12 (12 joints, the foot and shoulder frames).
+Model loadModel();
+Model loadModel(const std::string& urdfPath);
+
+/// Frame ids of the feet FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT.
+std::array<int, kLegs> footFrameIds(const Model& model);
+/// Frame ids of the shoulders (the HAA joint frames) FL_SHOULDER, ...
+std::array<int, kLegs> shoulderFrameIds(const Model& model);
+
+/// Walking posture q_init: [HAA, HFE, KFE] = [0, 0.9, -1.64] on every leg.
+Eigen::VectorXd qInit();
+/// The configuration with joints qj, the base level with yaw 0 above (x, y), and its height such that
+/// the lowest foot sphere touches the ground plane z = groundHeight.
+ConfigVector standingConfiguration(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& qj,
+                                   double x = 0.0, double y = 0.0, double groundHeight = 0.0);
+
+}  // namespace robot::solo12

@@ -1,0 +1,51 @@
+#include "robot/solo12.hpp"
+
+#include <limits>
+
+namespace robot::solo12 {
+
+std::string defaultUrdfPath() { return std::string(SOLO_MODELS_DIR) + "/solo12.urdf"; }
+
+Model loadModel() { return loadModel(defaultUrdfPath()); }
+
+Model loadModel(const std::string& urdfPath) {
+  Model model = loadUrdfModel(urdfPath);
+  if (model.njoints() != 12) {
+    throw ModelError(urdfPath + ": a Solo-12 has 12 actuated joints, this model has " +
+                     std::to_string(model.njoints()));
+  }
+  footFrameIds(model);  // throw naming the missing frame
+  shoulderFrameIds(model);
+  return model;
+}
+
+std::array<int, kLegs> footFrameIds(const Model& model) {
+  std::array<int, kLegs> ids{};
+  for (int i = 0; i < kLegs; ++i) ids[i] = model.frameId(kLegNames[i] + "_FOOT");
+  return ids;
+}
+
+std::array<int, kLegs> shoulderFrameIds(const Model& model) {
+  std::array<int, kLegs> ids{};
+  for (int i = 0; i < kLegs; ++i) ids[i] = model.frameId(kLegNames[i] + "_SHOULDER");
+  return ids;
+}
+
+Eigen::VectorXd qInit() {
+  Eigen::VectorXd q(12);
+  for (int leg = 0; leg < kLegs; ++leg) q.segment<3>(3 * leg) << 0.0, 0.9, -1.64;
+  return q;
+}
+
+ConfigVector standingConfiguration(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& qj, double x,
+                                   double y, double groundHeight) {
+  ConfigVector q = configuration(model, Vector3(x, y, 0.0), Matrix3::Identity(), qj);
+  Data data(model);
+  forwardKinematics(model, data, q);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int id : footFrameIds(model)) lowest = std::min(lowest, data.oMf[id].p.z());
+  q[2] = groundHeight + kFootRadius - lowest;
+  return q;
+}
+
+}  // namespace robot::solo12
