@@ -25,6 +25,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 set(SOLO_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/robot/models)
 
 add_subdirectory(robot)
+add_subdirectory(sim)
 
 if(SOLO_BUILD_TESTS)
   enable_testing()
@@ -47,4 +48,5 @@ if(SOLO_BUILD_BENCHMARKS)
     add_dependencies(bench run_${name})
   endfunction()
   add_subdirectory(robot/bench)
+  add_subdirectory(sim/bench)
 endif()

@@ -3,6 +3,7 @@
 find_package(urdfdom REQUIRED)
 find_package(console_bridge REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(yaml-cpp REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # urdfdom's XML parser, for error locations
 
 function(solo_robot_library name)
@@ -13,10 +14,13 @@ function(solo_robot_library name)
     src/dynamics.cpp
     src/centroidal.cpp
     src/configuration.cpp
-    src/solo12.cpp)
+    src/solo12.cpp
+    src/statics.cpp
+    src/interface.cpp
+    src/estimator.cpp)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(${name}
-    PUBLIC Eigen3::Eigen
+    PUBLIC Eigen3::Eigen yaml-cpp
     PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} PkgConfig::TINYXML solo_warnings)
   target_compile_definitions(${name} PUBLIC SOLO_MODELS_DIR="${SOLO_MODELS_DIR}")
 endfunction()

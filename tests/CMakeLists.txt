@@ -1,17 +1,24 @@
 include(GoogleTest)
 
-# One executable per test file: tests/<layer>/<unit>_test.cpp, linked to that layer's library.
-function(solo_add_test file library)
-  get_filename_component(name ${file} NAME_WE)
+# One executable per test file: tests/<layer>/<unit>_test.cpp → <layer>_<unit>_test, linked to that
+# layer's library.
+function(solo_add_test layer file library)
+  get_filename_component(unit ${file} NAME_WE)
+  set(name ${layer}_${unit})
   add_executable(${name} ${file})
   target_link_libraries(${name} PRIVATE GTest::gtest_main solo_warnings ${library})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
-file(GLOB ROBOT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robot/*_test.cpp)
-list(FILTER ROBOT_TESTS EXCLUDE REGEX "no_malloc_test")
-foreach(t ${ROBOT_TESTS})
-  solo_add_test(${t} solo::robot)
-endforeach()
-solo_add_test(robot/no_malloc_test.cpp robot_nomalloc)
+function(solo_add_layer_tests layer library)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  list(FILTER tests EXCLUDE REGEX "no_malloc_test")
+  foreach(t ${tests})
+    solo_add_test(${layer} ${t} ${library})
+  endforeach()
+endfunction()
+
+solo_add_layer_tests(robot solo::robot)
+solo_add_test(robot robot/no_malloc_test.cpp robot_nomalloc)
+solo_add_layer_tests(sim solo::sim)

@@ -95,4 +95,15 @@ const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::Ref<con
   return M;
 }
 
+const Eigen::VectorXd& forwardDynamics(const Model& model, Data& data, const Eigen::Ref<const ConfigVector>& q,
+                                       const Eigen::Ref<const TangentVector>& v,
+                                       const Eigen::Ref<const TangentVector>& tau) {
+  crba(model, data, q);
+  nonLinearEffects(model, data, q, v);
+  data.llt.compute(data.M);
+  data.ddq = tau - data.nle;
+  data.llt.solveInPlace(data.ddq);
+  return data.ddq;
+}
+
 }  // namespace robot

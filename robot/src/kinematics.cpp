@@ -20,6 +20,8 @@ Data::Data(const Model& model)
       nle(Eigen::VectorXd::Zero(model.nv)),
       g(Eigen::VectorXd::Zero(model.nv)),
       M(Eigen::MatrixXd::Zero(model.nv, model.nv)),
+      ddq(Eigen::VectorXd::Zero(model.nv)),
+      llt(model.nv),
       mass(model.mass),
       Jcom(Matrix3X::Zero(3, model.nv)) {}
 

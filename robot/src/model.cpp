@@ -60,6 +60,7 @@ class Builder {
     base.inertia = linkInertia(*root);
     model_.bodies.push_back(base);
     model_.frames.push_back({root->name, 0, SE3::Identity(), FrameType::Body});
+    addCollisions(*root, 0, SE3::Identity());
     addChildren(*root, 0, SE3::Identity());
 
     finish();
@@ -98,6 +99,7 @@ class Builder {
         case urdf::Joint::FIXED: {
           model_.bodies[body].inertia += linkInertia(*child).transformedBy(bodyMjoint);
           model_.frames.push_back({child->name, body, bodyMjoint, FrameType::Fixed});
+          addCollisions(*child, body, bodyMjoint);
           addChildren(*child, body, bodyMjoint);
           break;
         }
@@ -153,7 +155,44 @@ class Builder {
     model_.bodies.push_back(b);
     const int body = model_.nbodies() - 1;
     model_.frames.push_back({child.name, body, SE3::Identity(), FrameType::Body});
+    addCollisions(child, body, SE3::Identity());
     addChildren(child, body, SE3::Identity());
+  }
+
+  void addCollisions(const urdf::Link& link, int body, const SE3& bodyMlink) {
+    for (const urdf::CollisionSharedPtr& c : link.collision_array) {
+      if (!c || !c->geometry) continue;
+      CollisionShape shape;
+      shape.link = link.name;
+      shape.body = body;
+      shape.placement = bodyMlink * toSE3(c->origin);
+      switch (c->geometry->type) {
+        case urdf::Geometry::SPHERE: {
+          const auto& g = static_cast<const urdf::Sphere&>(*c->geometry);
+          shape.type = CollisionShape::Type::Sphere;
+          shape.size = Vector3(g.radius, g.radius, g.radius);
+          break;
+        }
+        case urdf::Geometry::BOX: {
+          const auto& g = static_cast<const urdf::Box&>(*c->geometry);
+          shape.type = CollisionShape::Type::Box;
+          shape.size = Vector3(g.dim.x, g.dim.y, g.dim.z);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& g = static_cast<const urdf::Cylinder&>(*c->geometry);
+          shape.type = CollisionShape::Type::Cylinder;
+          shape.size = Vector3(g.radius, g.radius, g.length);
+          break;
+        }
+        default:
+          fail("link '" + link.name + "' has a collision mesh; only sphere, box and cylinder are supported");
+      }
+      if (!shape.size.allFinite() || shape.size.minCoeff() <= 0.0) {
+        fail("link '" + link.name + "' has a collision shape with a non-positive size");
+      }
+      model_.collisions.push_back(shape);
+    }
   }
 
   void finish() {

@@ -61,9 +61,8 @@ TEST_F(DynamicsTest, PowerBalanceAlongTheForwardDynamics) {
   for (unsigned seed = 0; seed < 5; ++seed) {
     const ConfigVector q = randomQ(seed);
     const Eigen::VectorXd v = randomV(seed + 10), tau = randomV(seed + 20);
-    const Eigen::MatrixXd M = crba(model(), data, q);
-    const Eigen::VectorXd b = nonLinearEffects(model(), data, q, v);
-    const Eigen::VectorXd a = M.llt().solve(tau - b);
+    const Eigen::VectorXd a = forwardDynamics(model(), data, q, v, tau);
+    EXPECT_TRUE(rnea(model(), data, q, v, a).isApprox(tau, 1e-10));  // forward and inverse dynamics agree
     const Eigen::VectorXd g = gravityTerm(model(), data, q);
     auto kinetic = [&](double t) {
       const Eigen::VectorXd vt = v + t * a;

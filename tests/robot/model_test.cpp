@@ -87,6 +87,32 @@ TEST_F(ModelTest, FramesForEveryLinkAndTheFeetMergedIntoTheLowerLegs) {
   }
 }
 
+TEST_F(ModelTest, CollisionShapesFromTheUrdf) {
+  int spheres = 0, boxes = 0, cylinders = 0;
+  for (const CollisionShape& c : model().collisions) {
+    switch (c.type) {
+      case CollisionShape::Type::Sphere: {
+        ++spheres;
+        EXPECT_DOUBLE_EQ(c.size.x(), solo12::kFootRadius);
+        // centred on the foot frame, attached to the lower leg
+        const Frame& foot = model().frames[model().frameId(c.link)];
+        EXPECT_EQ(c.body, foot.body);
+        EXPECT_TRUE(c.placement.p.isApprox(foot.placement.p));
+        break;
+      }
+      case CollisionShape::Type::Box:
+        ++boxes;
+        EXPECT_EQ(c.body, 0);
+        EXPECT_TRUE(c.size.isApprox(Vector3(0.448, 0.219, 0.053)));
+        break;
+      case CollisionShape::Type::Cylinder: ++cylinders; break;
+    }
+  }
+  EXPECT_EQ(spheres, 4);
+  EXPECT_EQ(boxes, 1);
+  EXPECT_EQ(cylinders, 8);
+}
+
 TEST(ModelErrors, MissingFile) {
   try {
     loadUrdfModel("/nonexistent/robot.urdf");

@@ -25,6 +25,27 @@ TEST(NoMalloc, GuardIsArmed) {
   EXPECT_EQ(count, 1);
 }
 
+TEST(NoMalloc, EstimatorAndMotorLawDoNotAllocate) {
+  const Model model = solo12::loadModel();
+  Estimator estimator(model, EstimatorConfig{});
+  SensorData s;
+  s.q = solo12::qInit();
+  s.accelerometer = Vector3(0, 0, 9.81);
+  const std::array<bool, 4> stance{true, false, false, true};
+  estimator.reset(s, {true, true, true, true});
+  JointCommand cmd = JointCommand::damping(0.1);
+  const JointVector limit = JointVector::Constant(2.5);
+  double sink = 0.0;
+  {
+    testing_support::NoMallocScope guard;
+    for (int k = 0; k < 10; ++k) sink += estimator.update(s, stance).linearVelocity.x();
+    sink += pdTorques(cmd, s.q, s.v, limit)[0];
+    checkCommand(cmd);
+    EXPECT_EQ(guard.count(), 0);
+  }
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
 TEST(NoMalloc, AlgorithmsDoNotAllocate) {
   const Model model = solo12::loadModel();
   Data data(model);
@@ -49,6 +70,7 @@ TEST(NoMalloc, AlgorithmsDoNotAllocate) {
     sink += nonLinearEffects(model, data, q, v)[0];
     sink += gravityTerm(model, data, q)[0];
     sink += crba(model, data, q)(0, 0);
+    sink += forwardDynamics(model, data, q, v, a)[0];
     sink += centerOfMass(model, data, q).x();
     sink += jacobianCenterOfMass(model, data, q)(0, 0);
     sink += centroidalCompositeInertia(model, data, q)(0, 0);

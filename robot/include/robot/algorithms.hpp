@@ -48,6 +48,11 @@ const Eigen::VectorXd& nonLinearEffects(const Model& model, Data& data, const Ei
 const Eigen::VectorXd& gravityTerm(const Model& model, Data& data, const Eigen::Ref<const ConfigVector>& q);
 /// Composite rigid-body algorithm: M(q) (data.M, symmetric, both triangles).
 const Eigen::MatrixXd& crba(const Model& model, Data& data, const Eigen::Ref<const ConfigVector>& q);
+/// Forward dynamics of the free-floating robot: q̈ = M⁻¹(τ − b(q, v)) (data.ddq), through CRBA, RNEA and
+/// a Cholesky factorisation (data.llt). τ has nv entries (base wrench, usually 0, then joint torques).
+const Eigen::VectorXd& forwardDynamics(const Model& model, Data& data, const Eigen::Ref<const ConfigVector>& q,
+                                       const Eigen::Ref<const TangentVector>& v,
+                                       const Eigen::Ref<const TangentVector>& tau);
 
 // ---- centre of mass (centroidal.cpp) ----
 

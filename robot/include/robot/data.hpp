@@ -1,6 +1,8 @@
 #pragma once
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 #include "robot/model.hpp"
 
 namespace robot {
@@ -24,6 +26,8 @@ struct Data {
   Eigen::VectorXd nle;  ///< nonlinear effects b(q, v) = C(q, v) v + g(q)
   Eigen::VectorXd g;    ///< generalised gravity g(q)
   Eigen::MatrixXd M;    ///< joint-space mass matrix (nv × nv, both triangles filled)
+  Eigen::VectorXd ddq;  ///< forwardDynamics output
+  Eigen::LLT<Eigen::MatrixXd> llt;  ///< Cholesky factor of M (after forwardDynamics)
 
   double mass = 0.0;
   Vector3 com = Vector3::Zero();                  ///< centre of mass in the world (m)

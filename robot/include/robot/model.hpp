@@ -45,6 +45,17 @@ struct Frame {
   FrameType type = FrameType::Body;
 };
 
+/// A collision primitive of the URDF, attached to a body: `placement` is bodyMshape; sphere: size.x =
+/// radius; box: size = full edge lengths; cylinder (along the shape's z): size.x = radius, size.z = length (m).
+struct CollisionShape {
+  enum class Type { Sphere, Box, Cylinder };
+  std::string link;  ///< URDF link that declared it
+  int body = 0;
+  SE3 placement;
+  Type type = Type::Sphere;
+  Vector3 size = Vector3::Zero();
+};
+
 /// A floating-base kinematic tree: the base (body 0, free-flyer) and revolute joints.
 /// q = [p_WB (3), quaternion of R_WB (x, y, z, w) (4), joint angles]; v = [linear velocity of the
 /// base origin in the base frame (3), angular velocity in the base frame (3), joint rates] (the
@@ -58,6 +69,7 @@ struct Model {
   int nv = 6;
   std::vector<Body> bodies;
   std::vector<Frame> frames;
+  std::vector<CollisionShape> collisions;
   std::vector<std::string> jointNames;  ///< actuated joints in q/v order (size nv - 6)
   Eigen::VectorXd lowerPositionLimit, upperPositionLimit, velocityLimit, effortLimit;  ///< nv - 6
   Vector3 gravity = Vector3(0.0, 0.0, -9.81);  ///< m/s², world frame

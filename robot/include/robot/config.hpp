@@ -1,0 +1,236 @@
+#pragma once
+// Strict YAML configuration. A config is a plain struct with defaults and ONE field list:
+//
+//   struct GroundConfig {
+//     double lateralFriction = 1.0;
+//     template <class V> void fields(V& v) { v("lateral_friction", lateralFriction); }
+//     void validate() const { config::require(lateralFriction >= 0, "lateral_friction", lateralFriction, ">= 0"); }
+//   };
+//
+// load() reads a file into it (absent keys keep their defaults; an unknown key, a wrong type or a
+// failed validate() is a ConfigError naming the file, the key path and the value); save() writes the
+// resolved config back, so every run folder holds exactly what ran.
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace robot::config {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws ConfigError("<key> = <value>: must be <what>") unless ok (for validate()).
+template <class T>
+void require(bool ok, const std::string& key, const T& value, const std::string& what) {
+  if (ok) return;
+  std::ostringstream s;
+  s << "key '" << key << "' = " << value << ": must be " << what;
+  throw ConfigError(s.str());
+}
+
+/// Throws ConfigError("<key>: must be <what>") unless ok.
+inline void require(bool ok, const std::string& key, const std::string& what) {
+  if (!ok) throw ConfigError("key '" + key + "': must be " + what);
+}
+
+namespace detail {
+
+template <class T, class = void>
+struct HasFields : std::false_type {};
+template <class T>
+struct HasFields<T, std::void_t<decltype(std::declval<T&>().fields(std::declval<int&>()))>> : std::true_type {};
+// (fields() is a template: probing with int& only checks that the member template exists.)
+
+template <class T, class = void>
+struct HasValidate : std::false_type {};
+template <class T>
+struct HasValidate<T, std::void_t<decltype(std::declval<const T&>().validate())>> : std::true_type {};
+
+template <class T>
+struct IsEigen : std::is_base_of<Eigen::MatrixBase<T>, T> {};
+template <class T>
+struct IsVector : std::false_type {};
+template <class T>
+struct IsVector<std::vector<T>> : std::true_type {};
+
+inline std::string join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+class Reader {
+ public:
+  Reader(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+    if (node_ && !node_.IsNull() && !node_.IsMap()) throw ConfigError(where() + "expected a mapping of keys");
+  }
+
+  template <class T>
+  void operator()(const char* key, T& value) {
+    known_.insert(key);
+    if (!node_ || node_.IsNull()) return;
+    const YAML::Node child = node_[key];
+    if (!child) return;
+    readValue(child, join(path_, key), value);
+  }
+
+  void finish() const {
+    if (!node_ || node_.IsNull()) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!known_.count(key)) {
+        std::string list;
+        for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
+        throw ConfigError("unknown key '" + join(path_, key) + "' (known here: " + list + ")");
+      }
+    }
+  }
+
+  template <class T>
+  static void readValue(const YAML::Node& node, const std::string& path, T& value) {
+    if constexpr (HasFields<T>::value) {
+      Reader r(node, path);
+      value.fields(r);
+      r.finish();
+    } else if constexpr (IsEigen<T>::value) {
+      if (!node.IsSequence()) throw ConfigError("key '" + path + "': expected a list of numbers");
+      const int n = static_cast<int>(node.size());
+      if (T::SizeAtCompileTime != Eigen::Dynamic && n != T::SizeAtCompileTime) {
+        throw ConfigError("key '" + path + "': expected " + std::to_string(T::SizeAtCompileTime) + " numbers, got " +
+                          std::to_string(n));
+      }
+      value.resize(n);
+      for (int i = 0; i < n; ++i) readValue(node[i], path + "[" + std::to_string(i) + "]", value[i]);
+    } else if constexpr (IsVector<T>::value) {
+      if (!node.IsSequence()) throw ConfigError("key '" + path + "': expected a list");
+      value.clear();
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        typename T::value_type item{};
+        readValue(node[i], path + "[" + std::to_string(i) + "]", item);
+        value.push_back(item);
+      }
+    } else {
+      try {
+        value = node.as<T>();
+      } catch (const YAML::Exception&) {
+        std::ostringstream s;
+        s << "key '" << path << "': cannot read " << YAML::Dump(node) << " as "
+          << (std::is_same_v<T, bool> ? "a boolean" : std::is_arithmetic_v<T> ? "a number" : "a string");
+        throw ConfigError(s.str());
+      }
+    }
+  }
+
+ private:
+  std::string where() const { return path_.empty() ? std::string() : "key '" + path_ + "': "; }
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> known_;
+};
+
+class Writer {
+ public:
+  explicit Writer(YAML::Emitter& out) : out_(out) {}
+  template <class T>
+  void operator()(const char* key, const T& value) {
+    out_ << YAML::Key << key << YAML::Value;
+    writeValue(out_, value);
+  }
+  template <class T>
+  static void writeValue(YAML::Emitter& out, const T& value) {
+    if constexpr (HasFields<T>::value) {
+      out << YAML::BeginMap;
+      Writer w(out);
+      const_cast<T&>(value).fields(w);
+      out << YAML::EndMap;
+    } else if constexpr (IsEigen<T>::value) {
+      out << YAML::Flow << YAML::BeginSeq;
+      for (int i = 0; i < value.size(); ++i) out << value[i];
+      out << YAML::EndSeq;
+    } else if constexpr (IsVector<T>::value) {
+      out << YAML::BeginSeq;
+      for (const auto& item : value) writeValue(out, item);
+      out << YAML::EndSeq;
+    } else {
+      out << value;
+    }
+  }
+
+ private:
+  YAML::Emitter& out_;
+};
+
+template <class T>
+void validateAll(const T& value) {
+  if constexpr (HasValidate<T>::value) value.validate();
+}
+
+}  // namespace detail
+
+/// Reads `node` into `value` (see the top of this file); `source` names the origin in errors.
+template <class T>
+void fromYaml(const YAML::Node& node, T& value, const std::string& source) {
+  try {
+    detail::Reader::readValue(node, "", value);
+    detail::validateAll(value);
+  } catch (const ConfigError& e) {
+    throw ConfigError(source + ": " + e.what());
+  }
+}
+
+/// Loads a YAML file into a config struct initialised with its defaults.
+template <class T>
+T load(const std::string& path) {
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open the config file");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": malformed YAML: " + e.msg);
+  }
+  T value{};
+  fromYaml(node, value, path);
+  return value;
+}
+
+/// The same from YAML text.
+template <class T>
+T parse(const std::string& text, const std::string& source = "<string>") {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  T value{};
+  fromYaml(node, value, source);
+  return value;
+}
+
+/// The config as YAML text (every field, resolved).
+template <class T>
+std::string toYaml(const T& value) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  detail::Writer::writeValue(out, value);
+  return std::string(out.c_str()) + "\n";
+}
+
+/// Writes toYaml(value) to `path`.
+template <class T>
+void save(const T& value, const std::string& path) {
+  std::ofstream file(path);
+  if (!file) throw ConfigError(path + ": cannot write the config file");
+  file << toYaml(value);
+}
+
+}  // namespace robot::config

@@ -1,0 +1,22 @@
+# sim: the Bullet simulation of the Solo-12 (a robot::RobotInterface) and the SUNDIALS centroidal plant.
+# Depends on robot only (and Bullet, SUNDIALS, kept private).
+find_package(Bullet CONFIG REQUIRED CONFIGS BulletConfig-float64.cmake)
+find_package(SUNDIALS 6.4 REQUIRED)
+
+# Debian's BulletConfig-float64 exports bare library names and a relative include dir.
+add_library(solo_bullet INTERFACE)
+target_include_directories(solo_bullet SYSTEM INTERFACE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_link_libraries(solo_bullet INTERFACE BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
+target_link_directories(solo_bullet INTERFACE ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
+target_compile_definitions(solo_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+
+add_library(sim
+  src/bullet_simulation.cpp
+  src/centroidal_plant.cpp)
+add_library(solo::sim ALIAS sim)
+target_include_directories(sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(sim
+  PUBLIC solo::robot
+  PRIVATE solo_bullet SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
+          solo_warnings)
+target_compile_definitions(sim PUBLIC SOLO_SIM_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")

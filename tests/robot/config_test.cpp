@@ -1,0 +1,84 @@
+#include "robot/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace robot;
+
+namespace {
+
+struct Inner {
+  double gain = 1.0;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  template <class V>
+  void fields(V& v) {
+    v("gain", gain);
+    v("offset", offset);
+  }
+  void validate() const { config::require(gain > 0.0, "inner.gain", gain, "> 0"); }
+};
+
+struct Outer {
+  std::string name = "default";
+  int count = 3;
+  bool enabled = false;
+  Inner inner;
+  std::vector<Inner> list;
+  template <class V>
+  void fields(V& v) {
+    v("name", name);
+    v("count", count);
+    v("enabled", enabled);
+    v("inner", inner);
+    v("list", list);
+  }
+  void validate() const { inner.validate(); }
+};
+
+std::string error(const std::string& yaml) {
+  try {
+    config::parse<Outer>(yaml, "test.yaml");
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsStayWhenKeysAreAbsent) {
+  const Outer o = config::parse<Outer>("count: 5\ninner: {offset: [1, 2, 3]}\n");
+  EXPECT_EQ(o.name, "default");
+  EXPECT_EQ(o.count, 5);
+  EXPECT_DOUBLE_EQ(o.inner.gain, 1.0);
+  EXPECT_TRUE(o.inner.offset.isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_TRUE(config::parse<Outer>("").list.empty());
+}
+
+TEST(Config, ErrorsNameTheFileTheKeyAndTheValue) {
+  EXPECT_EQ(error("cont: 5"), "test.yaml: unknown key 'cont' (known here: count, enabled, inner, list, name)");
+  EXPECT_EQ(error("inner: {gain: 1, gian: 2}"), "test.yaml: unknown key 'inner.gian' (known here: gain, offset)");
+  EXPECT_NE(error("count: many").find("key 'count'"), std::string::npos);
+  EXPECT_NE(error("inner: {gain: -2}").find("key 'inner.gain' = -2: must be > 0"), std::string::npos);
+  EXPECT_NE(error("inner: {offset: [1, 2]}").find("expected 3 numbers, got 2"), std::string::npos);
+  EXPECT_NE(error("list: [{gain: 1}, {gane: 1}]").find("list[1].gane"), std::string::npos);
+  EXPECT_NE(error("inner: 3").find("inner"), std::string::npos);
+  EXPECT_NE(error("count: [1, 2").find("test.yaml:"), std::string::npos);  // malformed YAML
+}
+
+TEST(Config, SavedConfigLoadsBackIdentically) {
+  Outer o;
+  o.name = "run 7";
+  o.inner.gain = 0.1 + 0.2;  // a value that needs all 17 digits
+  o.list = {Inner{2.0, Eigen::Vector3d(1, 0, -1)}};
+  const std::string path = ::testing::TempDir() + "/config_roundtrip.yaml";
+  config::save(o, path);
+  const Outer back = config::load<Outer>(path);
+  EXPECT_EQ(back.name, o.name);
+  EXPECT_EQ(back.inner.gain, o.inner.gain);
+  ASSERT_EQ(back.list.size(), 1u);
+  EXPECT_TRUE(back.list[0].offset.isApprox(o.list[0].offset));
+  EXPECT_EQ(config::toYaml(back), config::toYaml(o));
+  EXPECT_THROW(config::load<Outer>("/nonexistent.yaml"), config::ConfigError);
+}
+
+}  // namespace
