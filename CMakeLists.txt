@@ -26,6 +26,7 @@ set(SOLO_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/robot/models)
 
 add_subdirectory(robot)
 add_subdirectory(sim)
+add_subdirectory(ocp)
 
 if(SOLO_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,84 @@
+#pragma once
+#include <cmath>
+#include <string>
+
+#include "robot/config.hpp"
+#include "robot/model.hpp"
+#include "ocp/types.hpp"
+
+namespace ocp {
+
+using robot::config::require;
+
+/// The paper's three centroidal MPCs (Table I).
+enum class Variant {
+  Linear,     ///< heuristic footholds, lever arm r* − p* (reference CoM): an LQ problem with inequalities
+  Nonlinear,  ///< heuristic footholds, lever arm r* − p (predicted CoM): bilinear dynamics
+  Footsteps,  ///< optimised footholds r, lever arm r − p; footholds change at touchdown only
+};
+Variant parseVariant(const std::string& name);  ///< "linear", "nonlinear", "footsteps"; throws naming the value
+std::string variantName(Variant v);
+
+/// Every parameter of the centroidal OCP (the paper's values by default; `../shared` is not read: the
+/// values are written here). Units SI; forces in N.
+struct OcpConfig {
+  double dt = 0.02;    ///< node spacing (s)
+  int horizon = 24;    ///< running nodes (one trot period of 0.48 s)
+  double mu = 0.9;     ///< friction coefficient assumed by the MPC (the ground has 1.0)
+  double fzMin = 0.2;  ///< N, stance feet
+  double fzMax = 25.0; ///< N
+  double kinematicLimit = 0.235;  ///< d_lim (m): ‖shoulder − foothold‖ bound (80 % of the leg's reach)
+  Vector12 stateWeights = (Vector12() << 2, 2, 10, 0.25, 0.25, 10, 0.2, 0.2, 0.2, 0, 0, 0.3).finished();
+  double forceWeight = 5e-5;      ///< ℓ_f per component (N⁻²)
+  double frictionWeight = 10.0;   ///< DDP penalty on the friction pyramid and f_z bounds (N⁻²); not from the paper
+  double kinematicWeight = 1.5;   ///< DDP penalty on the kinematic limit (the authors' value)
+  double footholdWeight = 0.5;    ///< ℓ_r, footstep variant (m⁻²); not given by the paper
+  double heuristicGain = 0.03;    ///< k of the footstep heuristic (eq. 11)
+  double heuristicClamp = 0.25;   ///< |foothold − shoulder| bound of the heuristic per axis (m)
+  double footholdHeight = 0.0155; ///< z of a foothold: the foot frame (sphere centre) on flat ground (m)
+
+  template <class V>
+  void fields(V& v) {
+    v("dt", dt);
+    v("horizon", horizon);
+    v("mu", mu);
+    v("fz_min", fzMin);
+    v("fz_max", fzMax);
+    v("kinematic_limit", kinematicLimit);
+    v("state_weights", stateWeights);
+    v("force_weight", forceWeight);
+    v("friction_weight", frictionWeight);
+    v("kinematic_weight", kinematicWeight);
+    v("foothold_weight", footholdWeight);
+    v("heuristic_gain", heuristicGain);
+    v("heuristic_clamp", heuristicClamp);
+    v("foothold_height", footholdHeight);
+  }
+  void validate() const {
+    require(dt > 0.0 && dt <= 0.1, "dt", dt, "in (0, 0.1] s");
+    require(horizon >= 2 && horizon <= 2000, "horizon", horizon, "in [2, 2000]");
+    require(mu > 0.0 && std::isfinite(mu), "mu", mu, "> 0");
+    require(fzMin >= 0.0 && fzMin < fzMax, "fz_min", fzMin, ">= 0 and below fz_max");
+    require(kinematicLimit > 0.0, "kinematic_limit", kinematicLimit, "> 0");
+    require((stateWeights.array() >= 0.0).all(), "state_weights", "all >= 0");
+    for (auto [k, w] : {std::pair{"force_weight", forceWeight}, {"friction_weight", frictionWeight},
+                        {"kinematic_weight", kinematicWeight}, {"foothold_weight", footholdWeight},
+                        {"heuristic_gain", heuristicGain}, {"heuristic_clamp", heuristicClamp}}) {
+      require(std::isfinite(w) && w >= 0.0, k, w, ">= 0");
+    }
+  }
+};
+
+/// What the centroidal model needs of the robot, computed from robot::Model at a nominal posture.
+struct RobotConstants {
+  double mass = 0.0;
+  Matrix3 inertia = Matrix3::Identity();  ///< composite inertia about the CoM, base frame (kg·m²)
+  std::array<Vector3, kFeet> shoulders{};  ///< HAA joints relative to the CoM, base frame (m)
+  Vector3 comInBase = Vector3::Zero();     ///< CoM in the base frame at the nominal posture (m)
+  double gravity = 9.81;                   ///< |g| (m/s²)
+
+  /// From the model at joints qj (the walking posture q_init by default).
+  static RobotConstants fromModel(const robot::Model& model, const Eigen::VectorXd& qj);
+};
+
+}  // namespace ocp

@@ -1,0 +1,100 @@
+#pragma once
+// The centroidal OCP of the paper, written once: dynamics (eq. 16), costs (eq. 18–22) and constraints
+// (friction pyramid, f_z bounds, kinematic limit), each with analytic derivatives. Two transcriptions
+// read it: the DDP shooting problem (constraints as the paper's penalties) and the Ipopt NLP (hard
+// constraints). Neither adds physics of its own.
+#include "ocp/config.hpp"
+
+namespace ocp {
+
+/// One running node: what changes from one MPC update to the next. World = the MPC frame (z up).
+struct NodeSpec {
+  Contacts contacts{};
+  FootVectors footholds = zeroFeet();  ///< heuristic r* (linear, nonlinear variants); z = foothold height
+  Vector12 xref = Vector12::Zero();        ///< x* = [p, rpy, v, ω]
+  Matrix3 inertiaInverse = Matrix3::Identity();  ///< I_W⁻¹ = Rz(ψ*) I⁻¹ Rz(ψ*)ᵀ at the reference yaw ψ*
+
+  int nu() const { return 3 * stanceCount(contacts); }
+};
+
+/// A step node (footstep variant): the feet that touch down at the next running node move their
+/// footholds, r⁺ = r + Δr (eq. 17). No time passes, no cost of its own.
+struct StepSpec {
+  Contacts touchdown{};
+  int nu() const { return 2 * stanceCount(touchdown); }
+};
+
+/// The formulation. State x = [p (CoM), rpy, v, ω] (12), and for the footstep variant the footholds
+/// [r_FL,x, r_FL,y, …, r_HR,y] (8) appended. Control of a running node: the 3D forces of the stance feet,
+/// in foot order (3 nc). Dynamics (semi-implicit Euler of eq. 10 without ω × Iω):
+///   v⁺ = v + Δt (Σf/m + g),  ω⁺ = ω + Δt I_W⁻¹ Σ (rᵢ − c) × fᵢ,  p⁺ = p + Δt v⁺,  θ⁺ = θ + Δt ω⁺,
+/// with the lever-arm centre c = p* (linear), p (nonlinear, footsteps) and rᵢ = r*ᵢ or the state's rᵢ.
+/// Shoulders in the world: shᵢ = p + Rz(ψ) sᵢ (roll and pitch, regulated to zero, are neglected).
+class CentroidalFormulation {
+ public:
+  CentroidalFormulation(const OcpConfig& config, const RobotConstants& robot, Variant variant);
+
+  const OcpConfig& config() const { return config_; }
+  const RobotConstants& robot() const { return robot_; }
+  Variant variant() const { return variant_; }
+  int nx() const { return variant_ == Variant::Footsteps ? 20 : 12; }
+  /// A node with I_W⁻¹ at the reference yaw of xref.
+  NodeSpec makeNode(const Contacts& contacts, const std::array<Vector3, kFeet>& footholds, const Vector12& xref) const;
+  /// Foothold of foot i as the dynamics and constraints see it: r*ᵢ, or the state's (x, y) at foothold height.
+  Vector3 foothold(const NodeSpec& node, int foot, const Eigen::Ref<const StateVector>& x) const;
+  /// shᵢ = p + Rz(ψ) sᵢ.
+  Vector3 shoulder(int foot, const Eigen::Ref<const StateVector>& x) const;
+
+  // ---- dynamics ----
+  void dynamics(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u,
+                Eigen::Ref<StateVector> next) const;
+  void dynamicsDerivatives(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                           const Eigen::Ref<const ControlVector>& u, Eigen::Ref<MatrixXX> Fx,
+                           Eigen::Ref<MatrixXU> Fu) const;
+  void stepDynamics(const StepSpec& step, const Eigen::Ref<const StateVector>& x,
+                    const Eigen::Ref<const ControlVector>& du, Eigen::Ref<StateVector> next) const;
+  /// Fx = I, Fu = the selection of the moved foothold coordinates.
+  void stepDerivatives(const StepSpec& step, Eigen::Ref<MatrixXX> Fx, Eigen::Ref<MatrixXU> Fu) const;
+
+  // ---- objective terms (both transcriptions). Each returns its value and ADDS its gradient and
+  // Hessian into the buffers given (nullptr: not wanted). Hessians are exact. ----
+
+  /// ℓ_x = Σⱼ wⱼ (xⱼ − x*ⱼ)².
+  double trackingCost(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, StateVector* gx, MatrixXX* Hxx) const;
+  /// ℓ_f = w_f Σᵢ ‖fᵢ − (0, 0, m g / n_c)‖² over the stance feet.
+  double forceCost(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u, ControlVector* gu, MatrixUU* Huu) const;
+  /// ℓ_r = w_r Σᵢ ‖(shᵢ − rᵢ)_xy‖² over the stance feet (footstep variant; 0 otherwise).
+  double footholdCost(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, StateVector* gx, MatrixXX* Hxx) const;
+
+  // ---- constraints ----
+
+  /// The friction pyramid and f_z bounds of one stance foot as C f ≤ b: rows ±f_x − μ f_z ≤ 0,
+  /// ±f_y − μ f_z ≤ 0, −f_z ≤ −f_min, f_z ≤ f_max.
+  static constexpr int kFrictionRows = 6;
+  const Eigen::Matrix<double, kFrictionRows, 3>& frictionMatrix() const { return frictionC_; }
+  const Eigen::Matrix<double, kFrictionRows, 1>& frictionBound() const { return frictionB_; }
+  /// Kinematic limit of foot i: c = ‖shᵢ − rᵢ‖² − d_lim² ≤ 0, its gradient over x and exact Hessian
+  /// (both ADDED, scaled by `scale`, into the buffers given).
+  double kinematic(const NodeSpec& node, int foot, const Eigen::Ref<const StateVector>& x, double scale,
+                   StateVector* grad, MatrixXX* hess) const;
+
+  // ---- penalty form (the paper's DDP): w Σ (row⁺)², Gauss–Newton Hessians ----
+
+  double frictionPenalty(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u, ControlVector* gu,
+                         MatrixUU* Huu) const;
+  double kinematicPenalty(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, StateVector* gx,
+                          MatrixXX* Hxx) const;
+
+ private:
+  // Lever arm of foot i: rᵢ − c.
+  Vector3 leverArm(const NodeSpec& node, int foot, const Eigen::Ref<const StateVector>& x) const;
+
+  OcpConfig config_;
+  RobotConstants robot_;
+  Variant variant_;
+  Matrix3 inertiaInverseBody_;
+  Eigen::Matrix<double, kFrictionRows, 3> frictionC_;
+  Eigen::Matrix<double, kFrictionRows, 1> frictionB_;
+};
+
+}  // namespace ocp

@@ -1,0 +1,83 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "ocp/reference.hpp"
+#include "ocp/shooting.hpp"
+
+namespace ocp {
+
+/// What the MPC is given each update (50 Hz). All in the MPC frame: a world-aligned frame of the
+/// caller's choice (the controller uses one fixed to the ground under the robot; no absolute position is
+/// needed). Contacts and their phase come from the GaitSchedule passed along.
+struct MpcInput {
+  Vector12 x0 = Vector12::Zero();          ///< CoM state [p, rpy, v, ω]
+  FootVectors feet = zeroFeet();       ///< current foot positions; feet in stance at node 0 keep them
+  Vector3 velocity = Vector3::Zero();      ///< measured (averaged) horizontal velocity, for the heuristic
+  Twist2d reference;                       ///< v* in the base's heading frame
+  double height = 0.21;                    ///< reference CoM height (m)
+};
+
+/// The MPC's answer.
+struct MpcSolution {
+  bool ok = false;
+  std::string status;
+  int iterations = 0;
+  double cost = 0.0;
+  double solveSeconds = 0.0;
+  FootVectors forces = zeroFeet();                    ///< node 0 (N, MPC frame); zero on swing feet
+  std::vector<Contacts> contacts;                          ///< node 0..N−1
+  std::vector<std::array<Vector3, kFeet>> footholds;       ///< node 0..N: heuristic, or optimised (footsteps)
+  std::vector<std::array<Vector3, kFeet>> forceTrajectory; ///< node 0..N−1
+  std::vector<Vector12> states;                            ///< predicted x_0..x_N
+  std::vector<Vector12> reference;                         ///< x*_0..x*_N
+};
+
+/// A centroidal MPC, whatever its solver: the controller swaps implementations by name.
+class CentroidalMpc {
+ public:
+  virtual ~CentroidalMpc() = default;
+  virtual const MpcSolution& update(const MpcInput& input, const GaitSchedule& gait) = 0;
+  virtual void reset() = 0;  ///< forget the warm start
+  virtual std::string name() const = 0;
+};
+
+/// The paper's MPC: the penalty form of the OCP solved by our FDDP, warm-started from the previous
+/// solution shifted by one node (states, forces, step lengths); only the node data are rebuilt each update.
+class DdpMpc final : public CentroidalMpc {
+ public:
+  DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& settings);
+  const MpcSolution& update(const MpcInput& input, const GaitSchedule& gait) override;
+  void reset() override { hasPrevious_ = false; }
+  std::string name() const override { return variantName(f_.variant()) + "-ddp"; }
+  const FddpSolver& solver() const { return solver_; }
+  const DdpResult& lastResult() const { return result_; }
+
+ private:
+  void build(const MpcInput& input, const GaitSchedule& gait);
+  void guess(const MpcInput& input);
+  void store();
+
+  const CentroidalFormulation& f_;
+  DdpSettings settings_;
+  int N_;
+  std::vector<CentroidalRunningModel> running_;
+  std::vector<StepModel> steps_;  // steps_[k]: the step node before running node k (used if stepActive_[k])
+  std::vector<bool> stepActive_;
+  CentroidalTerminalModel terminal_;
+  std::vector<const ActionModel*> sequence_;
+  std::vector<int> runningPos_, stepPos_;  // position in the sequence of running node k / its step node
+  FddpSolver solver_;
+  StateVector x0_;
+  std::vector<Vector12> xref_;
+  std::vector<std::array<Vector3, kFeet>> footholds_;
+  // previous solution, by running-node time: state entering node k, its control, its step length
+  std::vector<StateVector> prevX_, prevPreStepX_;
+  std::vector<ControlVector> prevU_, prevStepU_;
+  std::vector<bool> prevStep_;
+  bool hasPrevious_ = false;
+  DdpResult result_;
+  MpcSolution solution_;
+};
+
+}  // namespace ocp

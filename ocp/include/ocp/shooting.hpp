@@ -1,0 +1,56 @@
+#pragma once
+// The DDP transcription of the formulation: the paper's penalty form as action models.
+#include "ocp/ddp.hpp"
+#include "ocp/formulation.hpp"
+
+namespace ocp {
+
+/// A running node: dynamics eq. 16; cost ℓ_x + ℓ_f + ℓ_r + the penalties ℓ_K (friction pyramid and
+/// f_z bounds) and ℓ_kin (kinematic limit).
+class CentroidalRunningModel final : public ActionModel {
+ public:
+  explicit CentroidalRunningModel(const CentroidalFormulation& f) : f_(f) {}
+  void setNode(const NodeSpec& node) { node_ = node; }
+  const NodeSpec& node() const { return node_; }
+  int nx() const override { return f_.nx(); }
+  int nu() const override { return node_.nu(); }
+  void calc(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
+  void calcDiff(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
+
+ private:
+  const CentroidalFormulation& f_;
+  NodeSpec node_;
+};
+
+/// The terminal node: ℓ_x + ℓ_kin + ℓ_r at the node spec of node N (no control).
+class CentroidalTerminalModel final : public ActionModel {
+ public:
+  explicit CentroidalTerminalModel(const CentroidalFormulation& f) : f_(f) {}
+  void setNode(const NodeSpec& node) { node_ = node; }
+  int nx() const override { return f_.nx(); }
+  int nu() const override { return 0; }
+  void calc(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
+  void calcDiff(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
+
+ private:
+  const CentroidalFormulation& f_;
+  NodeSpec node_;
+};
+
+/// A step node of the footstep variant (eq. 17): r⁺ = r + Δr for the feet touching down; no cost.
+class StepModel final : public ActionModel {
+ public:
+  explicit StepModel(const CentroidalFormulation& f) : f_(f) {}
+  void setStep(const StepSpec& step) { step_ = step; }
+  const StepSpec& step() const { return step_; }
+  int nx() const override { return f_.nx(); }
+  int nu() const override { return step_.nu(); }
+  void calc(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
+  void calcDiff(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
+
+ private:
+  const CentroidalFormulation& f_;
+  StepSpec step_;
+};
+
+}  // namespace ocp

@@ -1,0 +1,282 @@
+#include "ocp/formulation.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "robot/algorithms.hpp"
+#include "robot/solo12.hpp"
+
+namespace ocp {
+
+using robot::skew;
+
+Variant parseVariant(const std::string& name) {
+  if (name == "linear") return Variant::Linear;
+  if (name == "nonlinear") return Variant::Nonlinear;
+  if (name == "footsteps") return Variant::Footsteps;
+  throw std::invalid_argument("unknown MPC variant '" + name + "' (known: linear, nonlinear, footsteps)");
+}
+
+std::string variantName(Variant v) {
+  switch (v) {
+    case Variant::Linear: return "linear";
+    case Variant::Nonlinear: return "nonlinear";
+    case Variant::Footsteps: return "footsteps";
+  }
+  return "?";
+}
+
+RobotConstants RobotConstants::fromModel(const robot::Model& model, const Eigen::VectorXd& qj) {
+  robot::Data data(model);
+  const robot::ConfigVector q = robot::configuration(model, Vector3::Zero(), Matrix3::Identity(), qj);
+  RobotConstants out;
+  out.inertia = robot::centroidalCompositeInertia(model, data, q);  // base at the identity: base frame
+  out.mass = data.mass;
+  out.comInBase = data.com;
+  out.gravity = -model.gravity.z();
+  robot::forwardKinematics(model, data, q);
+  const auto shoulders = robot::solo12::shoulderFrameIds(model);
+  for (int i = 0; i < kFeet; ++i) out.shoulders[i] = data.oMf[shoulders[i]].p - out.comInBase;
+  return out;
+}
+
+CentroidalFormulation::CentroidalFormulation(const OcpConfig& config, const RobotConstants& robot, Variant variant)
+    : config_(config), robot_(robot), variant_(variant), inertiaInverseBody_(robot.inertia.inverse()) {
+  config_.validate();
+  const double mu = config_.mu;
+  frictionC_ << 1, 0, -mu, -1, 0, -mu, 0, 1, -mu, 0, -1, -mu, 0, 0, -1, 0, 0, 1;
+  frictionB_ << 0, 0, 0, 0, -config_.fzMin, config_.fzMax;
+}
+
+NodeSpec CentroidalFormulation::makeNode(const Contacts& contacts, const std::array<Vector3, kFeet>& footholds,
+                                         const Vector12& xref) const {
+  NodeSpec n;
+  n.contacts = contacts;
+  n.footholds = footholds;
+  n.xref = xref;
+  const Matrix3 Rz = Eigen::AngleAxisd(xref[5], Vector3::UnitZ()).toRotationMatrix();
+  n.inertiaInverse = Rz * inertiaInverseBody_ * Rz.transpose();
+  return n;
+}
+
+Vector3 CentroidalFormulation::foothold(const NodeSpec& node, int foot, const Eigen::Ref<const StateVector>& x) const {
+  if (variant_ == Variant::Footsteps) return {x[12 + 2 * foot], x[13 + 2 * foot], config_.footholdHeight};
+  return node.footholds[foot];
+}
+
+Vector3 CentroidalFormulation::shoulder(int foot, const Eigen::Ref<const StateVector>& x) const {
+  const double c = std::cos(x[5]), s = std::sin(x[5]);
+  const Vector3& sh = robot_.shoulders[foot];
+  return {x[0] + c * sh.x() - s * sh.y(), x[1] + s * sh.x() + c * sh.y(), x[2] + sh.z()};
+}
+
+Vector3 CentroidalFormulation::leverArm(const NodeSpec& node, int foot, const Eigen::Ref<const StateVector>& x) const {
+  const Vector3 centre = variant_ == Variant::Linear ? Vector3(node.xref.head<3>()) : Vector3(x.head<3>());
+  return foothold(node, foot, x) - centre;
+}
+
+// ---------------------------------------------------------------- dynamics
+
+void CentroidalFormulation::dynamics(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                     const Eigen::Ref<const ControlVector>& u, Eigen::Ref<StateVector> next) const {
+  const double dt = config_.dt;
+  Vector3 force = Vector3::Zero(), torque = Vector3::Zero();
+  for (int i = 0, j = 0; i < kFeet; ++i) {
+    if (!node.contacts[i]) continue;
+    const Vector3 f = u.segment<3>(3 * j++);
+    force += f;
+    torque += leverArm(node, i, x).cross(f);
+  }
+  next = x;
+  next.segment<3>(6) += dt * (force / robot_.mass + Vector3(0.0, 0.0, -robot_.gravity));
+  next.segment<3>(9) += dt * (node.inertiaInverse * torque);
+  next.head<3>() += dt * next.segment<3>(6);
+  next.segment<3>(3) += dt * next.segment<3>(9);
+}
+
+void CentroidalFormulation::dynamicsDerivatives(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                                const Eigen::Ref<const ControlVector>& u, Eigen::Ref<MatrixXX> Fx,
+                                                Eigen::Ref<MatrixXU> Fu) const {
+  const double dt = config_.dt, dt2 = dt * dt;
+  const int n = nx();
+  Fx.setIdentity();
+  Fx.block<3, 3>(0, 6).diagonal().setConstant(dt);
+  Fx.block<3, 3>(3, 9).diagonal().setConstant(dt);
+  Fu.setZero();
+  const Matrix3& Iinv = node.inertiaInverse;
+  Matrix3 dTorqueDp = Matrix3::Zero();  // ∂/∂p Σ (rᵢ − p) × fᵢ = Σ [fᵢ]×
+  for (int i = 0, j = 0; i < kFeet; ++i) {
+    if (!node.contacts[i]) continue;
+    const Vector3 f = u.segment<3>(3 * j);
+    const Matrix3 A = Iinv * skew(leverArm(node, i, x));  // ∂ω⁺/∂f = Δt I⁻¹ [r − c]×
+    Fu.block<3, 3>(0, 3 * j).diagonal().setConstant(dt2 / robot_.mass);
+    Fu.block<3, 3>(3, 3 * j) = dt2 * A;
+    Fu.block<3, 3>(6, 3 * j).diagonal().setConstant(dt / robot_.mass);
+    Fu.block<3, 3>(9, 3 * j) = dt * A;
+    if (variant_ != Variant::Linear) dTorqueDp += skew(f);
+    if (variant_ == Variant::Footsteps) {
+      // ∂/∂rᵢ (rᵢ − p) × fᵢ = −[fᵢ]×, over (x, y)
+      const Eigen::Matrix<double, 3, 2> dr = -(Iinv * skew(f)).leftCols<2>();
+      Fx.block<3, 2>(3, 12 + 2 * i) = dt2 * dr;
+      Fx.block<3, 2>(9, 12 + 2 * i) = dt * dr;
+    }
+    ++j;
+  }
+  if (variant_ != Variant::Linear) {
+    Fx.block<3, 3>(3, 0) += dt2 * Iinv * dTorqueDp;
+    Fx.block<3, 3>(9, 0) += dt * Iinv * dTorqueDp;
+  }
+  (void)n;
+}
+
+void CentroidalFormulation::stepDynamics(const StepSpec& step, const Eigen::Ref<const StateVector>& x,
+                                         const Eigen::Ref<const ControlVector>& du, Eigen::Ref<StateVector> next) const {
+  next = x;
+  for (int i = 0, j = 0; i < kFeet; ++i) {
+    if (step.touchdown[i]) next.segment<2>(12 + 2 * i) += du.segment<2>(2 * j++);
+  }
+}
+
+void CentroidalFormulation::stepDerivatives(const StepSpec& step, Eigen::Ref<MatrixXX> Fx, Eigen::Ref<MatrixXU> Fu) const {
+  Fx.setIdentity();
+  Fu.setZero();
+  for (int i = 0, j = 0; i < kFeet; ++i) {
+    if (!step.touchdown[i]) continue;
+    Fu(12 + 2 * i, 2 * j) = 1.0;
+    Fu(13 + 2 * i, 2 * j + 1) = 1.0;
+    ++j;
+  }
+}
+
+// ---------------------------------------------------------------- objective terms
+
+double CentroidalFormulation::trackingCost(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                           StateVector* gx, MatrixXX* Hxx) const {
+  const Vector12 e = x.head<12>() - node.xref;
+  const Vector12& w = config_.stateWeights;
+  if (gx) gx->head<12>() += 2.0 * w.cwiseProduct(e);
+  if (Hxx) Hxx->topLeftCorner<12, 12>().diagonal() += 2.0 * w;
+  return e.dot(w.cwiseProduct(e));
+}
+
+double CentroidalFormulation::forceCost(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u,
+                                        ControlVector* gu, MatrixUU* Huu) const {
+  const int nc = stanceCount(node.contacts);
+  if (nc == 0) return 0.0;
+  const double w = config_.forceWeight, fz = robot_.mass * robot_.gravity / nc;
+  double cost = 0.0;
+  for (int j = 0; j < nc; ++j) {
+    const Vector3 e = u.segment<3>(3 * j) - Vector3(0.0, 0.0, fz);
+    cost += w * e.squaredNorm();
+    if (gu) gu->segment<3>(3 * j) += 2.0 * w * e;
+  }
+  if (Huu) Huu->diagonal().head(3 * nc).array() += 2.0 * w;
+  return cost;
+}
+
+double CentroidalFormulation::footholdCost(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                           StateVector* gx, MatrixXX* Hxx) const {
+  if (variant_ != Variant::Footsteps) return 0.0;
+  const double w = config_.footholdWeight;
+  const double c = std::cos(x[5]), s = std::sin(x[5]);
+  double cost = 0.0;
+  for (int i = 0; i < kFeet; ++i) {
+    if (!node.contacts[i]) continue;
+    const Vector3& sh = robot_.shoulders[i];
+    const Eigen::Vector2d rs(c * sh.x() - s * sh.y(), s * sh.x() + c * sh.y());  // (Rz s)_xy
+    const Eigen::Vector2d drs(-rs.y(), rs.x());                                  // ∂/∂ψ (Rz s)_xy
+    const Eigen::Vector2d e = x.head<2>() + rs - x.segment<2>(12 + 2 * i);       // (sh − r)_xy
+    cost += w * e.squaredNorm();
+    const int r = 12 + 2 * i;
+    if (gx) {
+      gx->head<2>() += 2.0 * w * e;
+      (*gx)[5] += 2.0 * w * e.dot(drs);
+      gx->segment<2>(r) -= 2.0 * w * e;
+    }
+    if (Hxx) {
+      MatrixXX& H = *Hxx;
+      H.block<2, 2>(0, 0).diagonal().array() += 2.0 * w;
+      H.block<2, 2>(r, r).diagonal().array() += 2.0 * w;
+      H.block<2, 2>(0, r).diagonal().array() -= 2.0 * w;
+      H.block<2, 2>(r, 0).diagonal().array() -= 2.0 * w;
+      H.block<2, 1>(0, 5) += 2.0 * w * drs;
+      H.block<1, 2>(5, 0) += 2.0 * w * drs.transpose();
+      H.block<2, 1>(r, 5) -= 2.0 * w * drs;
+      H.block<1, 2>(5, r) -= 2.0 * w * drs.transpose();
+      H(5, 5) += 2.0 * w * (drs.squaredNorm() - e.dot(rs));  // ∂²(Rz s)/∂ψ² = −Rz s
+    }
+  }
+  return cost;
+}
+
+// ---------------------------------------------------------------- constraints
+
+double CentroidalFormulation::kinematic(const NodeSpec& node, int foot, const Eigen::Ref<const StateVector>& x,
+                                        double scale, StateVector* grad, MatrixXX* hess) const {
+  const double c = std::cos(x[5]), s = std::sin(x[5]);
+  const Vector3& sh = robot_.shoulders[foot];
+  const Vector3 rs(c * sh.x() - s * sh.y(), s * sh.x() + c * sh.y(), sh.z());  // Rz s
+  const Vector3 drs(-rs.y(), rs.x(), 0.0);                                      // ∂/∂ψ Rz s
+  const Vector3 d = x.head<3>() + rs - foothold(node, foot, x);
+  const double value = d.squaredNorm() - config_.kinematicLimit * config_.kinematicLimit;
+  const bool free = variant_ == Variant::Footsteps;
+  const int r = 12 + 2 * foot;
+  if (grad) {
+    grad->head<3>() += scale * 2.0 * d;
+    (*grad)[5] += scale * 2.0 * d.dot(drs);
+    if (free) grad->segment<2>(r) -= scale * 2.0 * d.head<2>();
+  }
+  if (hess) {
+    MatrixXX& H = *hess;
+    const double k = 2.0 * scale;
+    H.block<3, 3>(0, 0).diagonal().array() += k;
+    H.block<3, 1>(0, 5) += k * drs;
+    H.block<1, 3>(5, 0) += k * drs.transpose();
+    H(5, 5) += k * (drs.squaredNorm() - d.head<2>().dot(rs.head<2>()));
+    if (free) {
+      H.block<2, 2>(r, r).diagonal().array() += k;
+      H.block<2, 2>(0, r).diagonal().array() -= k;
+      H.block<2, 2>(r, 0).diagonal().array() -= k;
+      H.block<2, 1>(r, 5) -= k * drs.head<2>();
+      H.block<1, 2>(5, r) -= k * drs.head<2>().transpose();
+    }
+  }
+  return value;
+}
+
+double CentroidalFormulation::frictionPenalty(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u,
+                                              ControlVector* gu, MatrixUU* Huu) const {
+  const double w = config_.frictionWeight;
+  double cost = 0.0;
+  for (int j = 0; j < stanceCount(node.contacts); ++j) {
+    const Eigen::Matrix<double, kFrictionRows, 1> g = frictionC_ * u.segment<3>(3 * j) - frictionB_;
+    for (int row = 0; row < kFrictionRows; ++row) {
+      if (g[row] <= 0.0) continue;
+      const Eigen::Matrix<double, 1, 3> a = frictionC_.row(row);
+      cost += w * g[row] * g[row];
+      if (gu) gu->segment<3>(3 * j) += 2.0 * w * g[row] * a.transpose();
+      if (Huu) Huu->block<3, 3>(3 * j, 3 * j) += 2.0 * w * a.transpose() * a;
+    }
+  }
+  return cost;
+}
+
+double CentroidalFormulation::kinematicPenalty(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                               StateVector* gx, MatrixXX* Hxx) const {
+  const double w = config_.kinematicWeight;
+  if (w == 0.0) return 0.0;
+  double cost = 0.0;
+  StateVector grad(nx());
+  for (int i = 0; i < kFeet; ++i) {
+    if (!node.contacts[i]) continue;
+    grad.setZero();
+    const double c = kinematic(node, i, x, 1.0, &grad, nullptr);
+    if (c <= 0.0) continue;
+    cost += w * c * c;
+    if (gx) *gx += 2.0 * w * c * grad;
+    if (Hxx) *Hxx += 2.0 * w * grad * grad.transpose();  // Gauss–Newton
+  }
+  return cost;
+}
+
+}  // namespace ocp

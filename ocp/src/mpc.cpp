@@ -1,0 +1,156 @@
+#include "ocp/mpc.hpp"
+
+#include <chrono>
+
+namespace ocp {
+
+DdpMpc::DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& settings)
+    : f_(formulation),
+      settings_(settings),
+      N_(formulation.config().horizon),
+      running_(N_, CentroidalRunningModel(formulation)),
+      steps_(N_ + 1, StepModel(formulation)),
+      stepActive_(N_ + 1, false),
+      terminal_(formulation),
+      runningPos_(N_ + 1, 0),
+      stepPos_(N_ + 1, -1),
+      solver_(2 * N_ + 1),
+      prevX_(N_ + 1),
+      prevPreStepX_(N_ + 1),
+      prevU_(N_),
+      prevStepU_(N_ + 1),
+      prevStep_(N_ + 1, false) {
+  sequence_.reserve(2 * N_ + 1);
+  solution_.contacts.resize(N_);
+  solution_.footholds.resize(N_ + 1);
+  solution_.forceTrajectory.resize(N_);
+  solution_.states.resize(N_ + 1);
+}
+
+void DdpMpc::build(const MpcInput& input, const GaitSchedule& gait) {
+  const OcpConfig& c = f_.config();
+  planReference(input.x0.head<3>(), input.x0[5], input.reference, input.height, c.dt, N_, xref_);
+  planFootholds(c, f_.robot(), gait, xref_, input.feet, input.velocity, input.reference, input.height, footholds_);
+  const bool footsteps = f_.variant() == Variant::Footsteps;
+  sequence_.clear();
+  for (int k = 0; k <= N_; ++k) {
+    const Contacts now = gait.at(k);
+    Contacts touchdown{};
+    bool any = false;
+    if (footsteps && k > 0) {
+      const Contacts before = gait.at(k - 1);
+      for (int i = 0; i < kFeet; ++i) any |= touchdown[i] = now[i] && !before[i];
+    }
+    stepActive_[k] = any;
+    stepPos_[k] = -1;
+    if (any) {
+      steps_[k].setStep({touchdown});
+      stepPos_[k] = static_cast<int>(sequence_.size());
+      sequence_.push_back(&steps_[k]);
+    }
+    runningPos_[k] = static_cast<int>(sequence_.size());
+    const NodeSpec node = f_.makeNode(now, footholds_[k], xref_[k]);
+    if (k < N_) {
+      running_[k].setNode(node);
+      sequence_.push_back(&running_[k]);
+    } else {
+      terminal_.setNode(node);
+    }
+  }
+  // x0, with the footholds of the footstep variant: stance feet where they stand, the others at the
+  // heuristic's next foothold (moved by their step node anyway).
+  x0_.resize(f_.nx());
+  x0_.head<12>() = input.x0;
+  if (footsteps) {
+    for (int i = 0; i < kFeet; ++i) {
+      const Vector3 r = gait.at(0)[i] ? input.feet[i] : footholds_[0][i];
+      x0_.segment<2>(12 + 2 * i) = r.head<2>();
+    }
+  }
+  solver_.setProblem(x0_, sequence_, terminal_);
+}
+
+void DdpMpc::guess(const MpcInput&) {
+  std::vector<StateVector>& xs = solver_.xs();
+  std::vector<ControlVector>& us = solver_.us();
+  const double m = f_.robot().mass, g = f_.robot().gravity;
+  auto defaultControl = [&](int k) {
+    const int nc = stanceCount(running_[k].node().contacts);
+    ControlVector u = ControlVector::Zero(3 * nc);
+    for (int j = 0; j < nc; ++j) u[3 * j + 2] = m * g / nc;
+    return u;
+  };
+  for (int k = 0; k <= N_; ++k) {
+    // running node k now is node k + 1 of the previous update; a cold start follows the reference
+    const bool shifted = hasPrevious_ && k + 1 <= N_;
+    StateVector x = x0_;
+    if (shifted) {
+      x = prevX_[k + 1];
+    } else if (hasPrevious_) {
+      x = prevX_[N_];
+    } else {
+      x.head<12>() = xref_[k];
+    }
+    xs[runningPos_[k]] = x;
+    if (stepPos_[k] >= 0) {
+      const bool prevHad = shifted && prevStep_[k + 1];
+      xs[stepPos_[k]] = prevHad ? prevPreStepX_[k + 1] : x;
+      us[stepPos_[k]] = prevHad ? prevStepU_[k + 1] : ControlVector::Zero(steps_[k].nu());
+    }
+    if (k < N_) {
+      const bool sameShape = shifted && k + 1 < N_ && prevU_[k + 1].size() == running_[k].nu();
+      us[runningPos_[k]] = sameShape ? prevU_[k + 1] : defaultControl(k);
+    }
+  }
+}
+
+void DdpMpc::store() {
+  const std::vector<StateVector>& xs = solver_.xs();
+  const std::vector<ControlVector>& us = solver_.us();
+  for (int k = 0; k <= N_; ++k) {
+    prevX_[k] = xs[runningPos_[k]];
+    prevStep_[k] = stepPos_[k] >= 0;
+    if (prevStep_[k]) {
+      prevPreStepX_[k] = xs[stepPos_[k]];
+      prevStepU_[k] = us[stepPos_[k]];
+    }
+    if (k < N_) prevU_[k] = us[runningPos_[k]];
+  }
+  hasPrevious_ = true;
+}
+
+const MpcSolution& DdpMpc::update(const MpcInput& input, const GaitSchedule& gait) {
+  const auto start = std::chrono::steady_clock::now();
+  build(input, gait);
+  guess(input);
+  result_ = solver_.solve(settings_);
+  store();
+  solution_.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  MpcSolution& s = solution_;
+  s.ok = result_.ok();
+  s.status = toString(result_.status);
+  s.iterations = result_.iterations;
+  s.cost = result_.cost;
+  s.reference = xref_;
+  const std::vector<StateVector>& xs = solver_.xs();
+  const std::vector<ControlVector>& us = solver_.us();
+  for (int k = 0; k <= N_; ++k) {
+    const StateVector& x = xs[runningPos_[k]];
+    s.states[k] = x.head<12>();
+    for (int i = 0; i < kFeet; ++i) {
+      s.footholds[k][i] = f_.variant() == Variant::Footsteps ? f_.foothold(running_[0].node(), i, x) : footholds_[k][i];
+    }
+    if (k == N_) break;
+    const NodeSpec& node = running_[k].node();
+    s.contacts[k] = node.contacts;
+    const ControlVector& u = us[runningPos_[k]];
+    for (int i = 0, j = 0; i < kFeet; ++i) {
+      s.forceTrajectory[k][i] = node.contacts[i] ? Vector3(u.segment<3>(3 * j++)) : Vector3::Zero();
+    }
+  }
+  s.forces = s.forceTrajectory[0];
+  return s;
+}
+
+}  // namespace ocp

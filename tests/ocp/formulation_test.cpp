@@ -1,0 +1,214 @@
+#include "ocp/formulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include "support/numdiff.hpp"
+#include "support/ocp_fixture.hpp"
+
+using namespace ocp;
+using testing_support::centralJacobianOf;
+
+namespace {
+
+struct Case {
+  NodeSpec node;
+  StateVector x;
+  ControlVector u;
+};
+
+Case randomCase(const CentroidalFormulation& f, unsigned seed, Contacts contacts) {
+  std::srand(seed);
+  Case c;
+  FootVectors r = zeroFeet();
+  for (int i = 0; i < kFeet; ++i) {
+    r[i] = soloConstants().shoulders[i] + 0.05 * Vector3::Random();
+    r[i].z() = f.config().footholdHeight;
+  }
+  Vector12 xref = Vector12::Random();
+  c.node = f.makeNode(contacts, r, xref);
+  c.x = StateVector::Random(f.nx());
+  c.x.head<3>() = Vector3(0.02, -0.01, 0.21) + 0.05 * Vector3::Random();
+  if (f.nx() == 20) {
+    for (int i = 0; i < kFeet; ++i) c.x.segment<2>(12 + 2 * i) = r[i].head<2>() + 0.1 * Eigen::Vector2d::Random();
+  }
+  c.u = ControlVector::Random(c.node.nu()) * 5.0;
+  for (int j = 0; j < stanceCount(contacts); ++j) c.u[3 * j + 2] += 8.0;
+  return c;
+}
+
+class FormulationTest : public ::testing::TestWithParam<Variant> {
+ protected:
+  CentroidalFormulation f{OcpConfig{}, soloConstants(), GetParam()};
+};
+
+const Contacts kContactSets[] = {{true, false, false, true}, {false, true, true, false}, {true, true, true, true},
+                                 {true, true, true, false}};
+
+TEST_P(FormulationTest, DynamicsDerivativesMatchFiniteDifferences) {
+  unsigned seed = 0;
+  for (const Contacts& contacts : kContactSets) {
+    const Case c = randomCase(f, ++seed, contacts);
+    MatrixXX Fx(f.nx(), f.nx());
+    MatrixXU Fu(f.nx(), c.node.nu());
+    f.dynamicsDerivatives(c.node, c.x, c.u, Fx, Fu);
+    auto next = [&](const StateVector& x, const ControlVector& u) {
+      StateVector n(f.nx());
+      f.dynamics(c.node, x, u, n);
+      return Eigen::VectorXd(n);
+    };
+    const Eigen::MatrixXd numFx = centralJacobianOf([&](const Eigen::VectorXd& x) { return next(x, c.u); }, c.x);
+    const Eigen::MatrixXd numFu = centralJacobianOf([&](const Eigen::VectorXd& u) { return next(c.x, u); }, c.u);
+    EXPECT_TRUE(numFx.isApprox(Eigen::MatrixXd(Fx), 1e-8)) << variantName(GetParam()) << "\n" << numFx - Eigen::MatrixXd(Fx);
+    EXPECT_TRUE(numFu.isApprox(Eigen::MatrixXd(Fu), 1e-8)) << variantName(GetParam());
+  }
+}
+
+TEST_P(FormulationTest, LinearVariantIsLinearAndNonlinearOnesAreNot) {
+  const Case c = randomCase(f, 3, {true, false, false, true});
+  MatrixXX Fx(f.nx(), f.nx());
+  MatrixXU Fu(f.nx(), c.node.nu());
+  f.dynamicsDerivatives(c.node, c.x, c.u, Fx, Fu);
+  MatrixXX Fx0 = Fx;
+  f.dynamicsDerivatives(c.node, c.x, ControlVector::Zero(c.node.nu()), Fx0, Fu);
+  // Fx depends on the forces exactly when the lever arm depends on the state
+  EXPECT_EQ(Fx.isApprox(Fx0, 1e-15), GetParam() == Variant::Linear);
+}
+
+TEST_P(FormulationTest, CostGradientsAndHessiansMatchFiniteDifferences) {
+  unsigned seed = 10;
+  for (const Contacts& contacts : kContactSets) {
+    const Case c = randomCase(f, ++seed, contacts);
+    const int nx = f.nx(), nu = c.node.nu();
+    using Fn = std::function<double(const StateVector&, StateVector*, MatrixXX*)>;
+    const Fn stateTerms[] = {
+        [&](const StateVector& x, StateVector* g, MatrixXX* H) { return f.trackingCost(c.node, x, g, H); },
+        [&](const StateVector& x, StateVector* g, MatrixXX* H) { return f.footholdCost(c.node, x, g, H); },
+        [&](const StateVector& x, StateVector* g, MatrixXX* H) {
+          double sum = 0.0;
+          for (int i = 0; i < kFeet; ++i) sum += (1.0 + i) * f.kinematic(c.node, i, x, 1.0 + i, g, H);
+          return sum;
+        }};
+    for (const Fn& term : stateTerms) {
+      StateVector g = StateVector::Zero(nx);
+      MatrixXX H = MatrixXX::Zero(nx, nx);
+      term(c.x, &g, &H);
+      const Eigen::MatrixXd numG = centralJacobianOf(
+          [&](const Eigen::VectorXd& x) { return Eigen::VectorXd::Constant(1, term(x, nullptr, nullptr)); }, c.x);
+      const Eigen::MatrixXd numH = centralJacobianOf(
+          [&](const Eigen::VectorXd& x) {
+            StateVector gx = StateVector::Zero(nx);
+            term(x, &gx, nullptr);
+            return Eigen::VectorXd(gx);
+          },
+          c.x);
+      EXPECT_NEAR((numG.transpose() - Eigen::VectorXd(g)).norm(), 0.0, 1e-7 * (1.0 + g.norm()));
+      EXPECT_NEAR((numH - Eigen::MatrixXd(H)).norm(), 0.0, 1e-6 * (1.0 + H.norm())) << numH << "\n\n" << H;
+    }
+    // force regularisation and the penalties: gradients (the friction rows are linear: GN is exact)
+    using Fu = std::function<double(const ControlVector&, ControlVector*, MatrixUU*)>;
+    const Fu controlTerms[] = {
+        [&](const ControlVector& u, ControlVector* g, MatrixUU* H) { return f.forceCost(c.node, u, g, H); },
+        [&](const ControlVector& u, ControlVector* g, MatrixUU* H) { return f.frictionPenalty(c.node, u, g, H); }};
+    ControlVector uOut = c.u;  // the first stance foot pushed outside the pyramid and above f_max
+    uOut[0] = 2.0 * std::abs(uOut[2]) + 3.0;
+    uOut[2] = 30.0;
+    for (const Fu& term : controlTerms) {
+      ControlVector g = ControlVector::Zero(nu);
+      MatrixUU H = MatrixUU::Zero(nu, nu);
+      term(uOut, &g, &H);
+      const Eigen::MatrixXd numG = centralJacobianOf(
+          [&](const Eigen::VectorXd& u) { return Eigen::VectorXd::Constant(1, term(u, nullptr, nullptr)); }, uOut);
+      const Eigen::MatrixXd numH = centralJacobianOf(
+          [&](const Eigen::VectorXd& u) {
+            ControlVector gu = ControlVector::Zero(nu);
+            term(u, &gu, nullptr);
+            return Eigen::VectorXd(gu);
+          },
+          uOut);
+      EXPECT_NEAR((numG.transpose() - Eigen::VectorXd(g)).norm(), 0.0, 1e-7 * (1.0 + g.norm()));
+      EXPECT_NEAR((numH - Eigen::MatrixXd(H)).norm(), 0.0, 1e-6 * (1.0 + H.norm()));
+    }
+    EXPECT_GT(f.frictionPenalty(c.node, uOut, nullptr, nullptr), 0.0);  // the check above saw active rows
+    // kinematic penalty, with the base lifted so that the limit is violated: the gradient (its Hessian
+    // is Gauss–Newton by design)
+    StateVector xHigh = c.x + StateVector::Unit(nx, 2) * 0.1;
+    StateVector g = StateVector::Zero(nx);
+    EXPECT_GT(f.kinematicPenalty(c.node, xHigh, &g, nullptr), 0.0);
+    const Eigen::MatrixXd numG = centralJacobianOf(
+        [&](const Eigen::VectorXd& x) { return Eigen::VectorXd::Constant(1, f.kinematicPenalty(c.node, x, nullptr, nullptr)); },
+        xHigh);
+    EXPECT_NEAR((numG.transpose() - Eigen::VectorXd(g)).norm(), 0.0, 1e-7 * (1.0 + g.norm()));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, FormulationTest,
+                         ::testing::Values(Variant::Linear, Variant::Nonlinear, Variant::Footsteps),
+                         [](const auto& param) { return variantName(param.param); });
+
+TEST(Formulation, StepTransitionsMoveOnlyTheTouchingDownFootholds) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  const StepSpec step{{false, true, true, false}};
+  ASSERT_EQ(step.nu(), 4);
+  std::srand(5);
+  const StateVector x = StateVector::Random(20);
+  const ControlVector du = ControlVector::Random(4);
+  StateVector next(20);
+  f.stepDynamics(step, x, du, next);
+  MatrixXX Fx(20, 20);
+  MatrixXU Fu(20, 4);
+  f.stepDerivatives(step, Fx, Fu);
+  EXPECT_TRUE(next.isApprox(x + Fu * du, 1e-15));
+  EXPECT_TRUE(Fx.isIdentity());
+  EXPECT_TRUE((next - x).head<14>().isZero());  // FL untouched
+  EXPECT_TRUE(next.segment<4>(14).isApprox(x.segment<4>(14) + du.head<4>()));
+  EXPECT_TRUE((next - x).tail<2>().isZero());   // HR untouched
+  const Eigen::MatrixXd numFu = centralJacobianOf(
+      [&](const Eigen::VectorXd& d) {
+        StateVector n(20);
+        f.stepDynamics(step, x, d, n);
+        return Eigen::VectorXd(n);
+      },
+      du);
+  EXPECT_TRUE(numFu.isApprox(Eigen::MatrixXd(Fu), 1e-9));
+}
+
+TEST(Formulation, BallisticCentreOfMassUnderZeroForce) {
+  // No stance foot: the discrete dynamics are the semi-implicit Euler of free fall, exactly.
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Nonlinear);
+  const NodeSpec flight = f.makeNode({false, false, false, false}, zeroFeet(), Vector12::Zero());
+  StateVector x = StateVector::Zero(12);
+  x.head<3>() << 0.1, 0.2, 0.3;
+  x.segment<3>(6) << 0.5, -0.2, 1.0;
+  x.segment<3>(9) << 0.1, 0.2, -0.3;  // spins freely (the MPC model has no gyroscopic term)
+  const StateVector x0 = x;
+  const double dt = f.config().dt;
+  const int n = 25;
+  for (int k = 0; k < n; ++k) {
+    StateVector next(12);
+    f.dynamics(flight, x, ControlVector::Zero(0), next);
+    x = next;
+  }
+  const Vector3 g(0, 0, -9.81);
+  const double t = n * dt;
+  const Vector3 p = x0.head<3>() + t * Vector3(x0.segment<3>(6)) + 0.5 * dt * dt * n * (n + 1) * g;
+  EXPECT_TRUE(x.head<3>().isApprox(p, 1e-12));
+  EXPECT_TRUE(x.segment<3>(6).isApprox(Vector3(x0.segment<3>(6)) + t * g, 1e-12));
+  EXPECT_TRUE(x.segment<3>(9).isApprox(x0.segment<3>(9), 1e-15));
+  // and the continuous parabola within the method's O(dt) error
+  EXPECT_NEAR((x.head<3>() - (x0.head<3>() + t * Vector3(x0.segment<3>(6)) + 0.5 * t * t * g)).norm(),
+              0.5 * 9.81 * dt * t, 1e-12);
+}
+
+TEST(Formulation, FrictionRowsAreThePyramidAndTheBounds) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Linear);
+  const auto& C = f.frictionMatrix();
+  const auto& b = f.frictionBound();
+  auto inside = [&](const Vector3& force) { return ((C * force - b).array() <= 1e-12).all(); };
+  EXPECT_TRUE(inside(Vector3(0.0, 0.0, 10.0)));
+  EXPECT_TRUE(inside(Vector3(8.9, -8.9, 10.0)));
+  EXPECT_FALSE(inside(Vector3(9.1, 0.0, 10.0)));
+  EXPECT_FALSE(inside(Vector3(0.0, 0.0, 0.1)));   // below f_min = 0.2
+  EXPECT_FALSE(inside(Vector3(0.0, 0.0, 25.1)));  // above f_max = 25
+}
+
+}  // namespace

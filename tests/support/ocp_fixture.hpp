@@ -1,0 +1,30 @@
+#pragma once
+#include <gtest/gtest.h>
+
+#include "ocp/mpc.hpp"
+#include "robot/robot.hpp"
+
+/// The Solo-12's centroidal constants, computed once.
+inline const ocp::RobotConstants& soloConstants() {
+  static const ocp::RobotConstants c = ocp::RobotConstants::fromModel(robot::solo12::loadModel(), robot::solo12::qInit());
+  return c;
+}
+
+/// The standing CoM height above flat ground at q_init.
+inline double soloComHeight() {
+  static const double h = [] {
+    const robot::Model m = robot::solo12::loadModel();
+    return robot::solo12::standingConfiguration(m, robot::solo12::qInit())[2] + soloConstants().comInBase.z();
+  }();
+  return h;
+}
+
+/// Feet under the shoulders on flat ground, for a CoM at (x, y) with heading yaw.
+inline ocp::FootVectors feetUnderShoulders(double x, double y, double yaw, double height) {
+  ocp::FootVectors feet = ocp::zeroFeet();
+  for (int i = 0; i < ocp::kFeet; ++i) {
+    const robot::Vector3 s = Eigen::AngleAxisd(yaw, robot::Vector3::UnitZ()) * soloConstants().shoulders[i];
+    feet[i] = robot::Vector3(x + s.x(), y + s.y(), height);
+  }
+  return feet;
+}
