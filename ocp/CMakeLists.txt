@@ -1,12 +1,21 @@
 # ocp: the centroidal OCP written once (formulation), its DDP transcription (penalty form) and our
 # FDDP solver, the gait, reference and footstep planners, and the MPC around them. Depends on robot.
-add_library(ocp
-  src/gait.cpp
-  src/reference.cpp
-  src/formulation.cpp
-  src/ddp.cpp
-  src/shooting.cpp
-  src/mpc.cpp)
+function(solo_ocp_library name robot_library)
+  add_library(${name} ${ARGN}
+    src/gait.cpp
+    src/reference.cpp
+    src/formulation.cpp
+    src/ddp.cpp
+    src/shooting.cpp
+    src/mpc.cpp)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(${name} PUBLIC ${robot_library} PRIVATE solo_warnings)
+  target_compile_definitions(${name} PUBLIC SOLO_OCP_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
+endfunction()
+
+solo_ocp_library(ocp solo::robot)
 add_library(solo::ocp ALIAS ocp)
-target_include_directories(ocp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(ocp PUBLIC solo::robot PRIVATE solo_warnings)
+
+if(SOLO_BUILD_TESTS)  # the same sources with Eigen's allocation guard, for the no-malloc test
+  solo_ocp_library(ocp_nomalloc robot_nomalloc STATIC EXCLUDE_FROM_ALL)
+endif()

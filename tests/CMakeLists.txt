@@ -2,24 +2,25 @@ include(GoogleTest)
 
 # One executable per test file: tests/<layer>/<unit>_test.cpp → <layer>_<unit>_test, linked to that
 # layer's library.
-function(solo_add_test layer file library)
+function(solo_add_test layer file)  # libraries follow
   get_filename_component(unit ${file} NAME_WE)
   set(name ${layer}_${unit})
   add_executable(${name} ${file})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main solo_warnings ${library})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main solo_warnings ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
-function(solo_add_layer_tests layer library)
+function(solo_add_layer_tests layer)  # libraries follow
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   list(FILTER tests EXCLUDE REGEX "no_malloc_test")
   foreach(t ${tests})
-    solo_add_test(${layer} ${t} ${library})
+    solo_add_test(${layer} ${t} ${ARGN})
   endforeach()
 endfunction()
 
 solo_add_layer_tests(robot solo::robot)
 solo_add_test(robot robot/no_malloc_test.cpp robot_nomalloc)
 solo_add_layer_tests(sim solo::sim)
-solo_add_layer_tests(ocp "solo::ocp;solo::sim")
+solo_add_layer_tests(ocp solo::ocp solo::sim)  # sim: the CVODE plant for the closed-loop tests
+solo_add_test(ocp ocp/no_malloc_test.cpp ocp_nomalloc)

@@ -17,6 +17,15 @@ void ActionData::resize(int nx, int nu) {
   Luu.resize(nu, nu);
 }
 
+void ActionModel::valueProducts(const ActionData& d, const MatrixXX& V, MatrixXX& W, MatrixXX& FxVFx, MatrixUX& FuVFx,
+                                MatrixUU& FuVFu) const {
+  W.noalias() = V * d.Fx;
+  FxVFx.noalias() = d.Fx.transpose() * W;
+  FuVFx.noalias() = d.Fu.transpose() * W;
+  const MatrixXU VFu = V * d.Fu;
+  FuVFu.noalias() = d.Fu.transpose() * VFu;
+}
+
 const char* toString(DdpStatus s) {
   switch (s) {
     case DdpStatus::Converged: return "converged";
@@ -101,25 +110,136 @@ void FddpSolver::derivatives() {
   terminal_->calcDiff(data_[N], xs_[N], us_[0].head(0));
 }
 
+namespace {
+
+// One node of the Riccati recursion at fixed sizes (NX states, NU controls), on maps of the bounded
+// buffers (contiguous, leading dimension = the actual rows): vectorised, unrolled, allocation-free.
+// Returns false when Q_uu + μI is not positive definite.
+struct RiccatiTerms {
+  double stop = 0.0, d1 = 0.0, d2 = 0.0;
+};
+
+template <int NX, int NU>
+bool riccatiNode(const ActionData& d, const StateVector& Vx1, const MatrixXX& FxVFx, const MatrixUX& FuVFx,
+                 const MatrixUU& FuVFu, double reg, StateVector& Vx, MatrixXX& Vxx, ControlVector& kOut,
+                 MatrixUX& KOut, ControlVector& QuOut, MatrixUU& QuuOut, RiccatiTerms& t) {
+  using MX = Eigen::Matrix<double, NX, NX>;
+  using VX = Eigen::Matrix<double, NX, 1>;
+  using MU = Eigen::Matrix<double, NU, NU>;
+  using VU = Eigen::Matrix<double, NU, 1>;
+  using MUX = Eigen::Matrix<double, NU, NX>;
+  const Eigen::Map<const MX> Fx(d.Fx.data());
+  const Eigen::Map<const VX> v(Vx1.data());
+  const VX Qx = Eigen::Map<const VX>(d.Lx.data()) + Fx.transpose() * v;
+  const MX Qxx = Eigen::Map<const MX>(d.Lxx.data()) + Eigen::Map<const MX>(FxVFx.data());
+  Vx.resize(NX);
+  Vxx.resize(NX, NX);
+  Eigen::Map<VX> VxOut(Vx.data());
+  Eigen::Map<MX> VxxOut(Vxx.data());
+  if constexpr (NU == 0) {
+    VxOut = Qx;
+    VxxOut = 0.5 * (Qxx + Qxx.transpose());
+    return true;
+  } else {
+    const Eigen::Map<const Eigen::Matrix<double, NX, NU>> Fu(d.Fu.data());
+    const VU Qu = Eigen::Map<const VU>(d.Lu.data()) + Fu.transpose() * v;
+    MU Quu = Eigen::Map<const MU>(d.Luu.data()) + Eigen::Map<const MU>(FuVFu.data());
+    Quu.diagonal().array() += reg;
+    const MUX Qux = Eigen::Map<const MUX>(d.Lux.data()) + Eigen::Map<const MUX>(FuVFx.data());
+    const Eigen::LLT<MU> llt(Quu);
+    if (llt.info() != Eigen::Success) return false;
+    // With Quu = L Lᵀ: M = L⁻¹ Qux, q = L⁻¹ Qu give Vxx = Qxx − MᵀM, Vx = Qx − Mᵀq, and then
+    // K = −L⁻ᵀ M, k = −L⁻ᵀ q. Row-wise substitutions on a row-major M (contiguous rows of NX).
+    const MU L = llt.matrixL();
+    Eigen::Matrix<double, NU, NX, Eigen::RowMajor> M = Qux;
+    VU q = Qu;
+    for (int i = 0; i < NU; ++i) {
+      for (int j = 0; j < i; ++j) {
+        M.row(i) -= L(i, j) * M.row(j);
+        q[i] -= L(i, j) * q[j];
+      }
+      M.row(i) /= L(i, i);
+      q[i] /= L(i, i);
+    }
+    VxOut = Qx - M.transpose() * q;
+    const MX V = Qxx - M.transpose().lazyProduct(M);
+    VxxOut = 0.5 * (V + V.transpose());
+    t.stop += Qu.squaredNorm();
+    t.d1 -= q.squaredNorm();  // Quᵀk = −‖L⁻¹Qu‖²
+    t.d2 += q.squaredNorm();  // kᵀQuu k = ‖L⁻¹Qu‖²
+    for (int i = NU - 1; i >= 0; --i) {
+      for (int j = i + 1; j < NU; ++j) {
+        M.row(i) -= L(j, i) * M.row(j);
+        q[i] -= L(j, i) * q[j];
+      }
+      M.row(i) /= L(i, i);
+      q[i] /= L(i, i);
+    }
+    const VU k = -q;
+    const MUX K = -M;
+    kOut = k;
+    KOut = K;
+    QuOut = Qu;
+    QuuOut = Quu;
+    return true;
+  }
+}
+
+using RiccatiKernel = bool (*)(const ActionData&, const StateVector&, const MatrixXX&, const MatrixUX&, const MatrixUU&,
+                               double, StateVector&, MatrixXX&, ControlVector&, MatrixUX&, ControlVector&, MatrixUU&,
+                               RiccatiTerms&);
+
+// The kernel for (nx, nu), for the sizes the centroidal problems have: nx ∈ {12, 20}; nu = 3 per stance
+// foot or 2 per touching-down foot. Any other size takes the generic path.
+template <int NX>
+RiccatiKernel kernelFor(int nu) {
+  switch (nu) {
+    case 0: return &riccatiNode<NX, 0>;
+    case 2: return &riccatiNode<NX, 2>;
+    case 3: return &riccatiNode<NX, 3>;
+    case 4: return &riccatiNode<NX, 4>;
+    case 6: return &riccatiNode<NX, 6>;
+    case 8: return &riccatiNode<NX, 8>;
+    case 9: return &riccatiNode<NX, 9>;
+    case 12: return &riccatiNode<NX, 12>;
+    default: return nullptr;
+  }
+}
+
+RiccatiKernel riccatiKernel(int nx, int nu) {
+  if (nx == 12) return kernelFor<12>(nu);
+  if (nx == 20) return kernelFor<20>(nu);
+  return nullptr;
+}
+
+}  // namespace
+
 bool FddpSolver::backwardPass(double& stop, double& d1, double& d2) {
   const int N = nodes();
   Vx_[N] = data_[N].Lx;
   Vxx_[N] = data_[N].Lxx;
-  stop = d1 = d2 = 0.0;
-  StateVector Vx, Qx;
-  MatrixXX VxxFx, Qxx;
-  MatrixUX Qux;
-  MatrixXU VxxFu;
+  RiccatiTerms terms;
+  StateVector Vx;
+  MatrixXX W, FxVFx;
+  MatrixUX FuVFx;
+  MatrixUU FuVFu;
   for (int k = N - 1; k >= 0; --k) {
     const ActionData& d = data_[k];
-    const int nu = static_cast<int>(d.Lu.size());
+    const int nu = static_cast<int>(d.Lu.size()), nx = static_cast<int>(d.Lx.size());
     // the value function at the next node, expanded around the end of this node's rollout (the gap)
     Vx.noalias() = Vx_[k + 1] + Vxx_[k + 1] * gaps_[k + 1];
-    Qx = d.Lx;
-    Qx.noalias() += d.Fx.transpose() * Vx;
-    VxxFx.noalias() = Vxx_[k + 1] * d.Fx;
-    Qxx = d.Lxx;
-    Qxx.noalias() += d.Fx.transpose() * VxxFx;
+    W.resize(nx, nx);
+    FxVFx.resize(nx, nx);
+    FuVFx.resize(nu, nx);
+    FuVFu.resize(nu, nu);
+    running_[k]->valueProducts(d, Vxx_[k + 1], W, FxVFx, FuVFx, FuVFu);
+    if (const RiccatiKernel kernel = riccatiKernel(nx, nu)) {
+      if (!kernel(d, Vx, FxVFx, FuVFx, FuVFu, reg_, Vx_[k], Vxx_[k], k_[k], K_[k], Qu_[k], Quu_[k], terms)) return false;
+      continue;
+    }
+    // any other size: the same recursion on the bounded types
+    const StateVector Qx = d.Lx + d.Fx.transpose() * Vx;
+    const MatrixXX Qxx = d.Lxx + FxVFx;
     if (nu == 0) {
       Vx_[k] = Qx;
       Vxx_[k] = 0.5 * (Qxx + Qxx.transpose());
@@ -128,13 +248,10 @@ bool FddpSolver::backwardPass(double& stop, double& d1, double& d2) {
     ControlVector& Qu = Qu_[k];
     Qu = d.Lu;
     Qu.noalias() += d.Fu.transpose() * Vx;
-    VxxFu.noalias() = Vxx_[k + 1] * d.Fu;
     MatrixUU& Quu = Quu_[k];
-    Quu = d.Luu;
-    Quu.noalias() += d.Fu.transpose() * VxxFu;
+    Quu = d.Luu + FuVFu;
     Quu.diagonal().array() += reg_;
-    Qux = d.Lux;
-    Qux.noalias() += d.Fu.transpose() * VxxFx;
+    const MatrixUX Qux = d.Lux + FuVFx;
     llt_.compute(Quu);
     if (llt_.info() != Eigen::Success) return false;
     k_[k] = -Qu;
@@ -146,10 +263,13 @@ bool FddpSolver::backwardPass(double& stop, double& d1, double& d2) {
     Vxx_[k] = Qxx;
     Vxx_[k].noalias() += Qux.transpose() * K_[k];
     Vxx_[k] = 0.5 * (Vxx_[k] + Vxx_[k].transpose()).eval();
-    stop += Qu.squaredNorm();
-    d1 += Qu.dot(k_[k]);
-    d2 += k_[k].dot(Quu * k_[k]);
+    terms.stop += Qu.squaredNorm();
+    terms.d1 += Qu.dot(k_[k]);
+    terms.d2 += k_[k].dot(Quu * k_[k]);
   }
+  stop = terms.stop;
+  d1 = terms.d1;
+  d2 = terms.d2;
   return std::isfinite(stop);
 }
 

@@ -129,6 +129,50 @@ void CentroidalFormulation::dynamicsDerivatives(const NodeSpec& node, const Eige
   (void)n;
 }
 
+void CentroidalFormulation::valueProducts(const MatrixXX& Fx, const MatrixXU& Fu, const MatrixXX& V, MatrixXX& W,
+                                          MatrixXX& FxVFx, MatrixUX& FuVFx, MatrixUU& FuVFu) const {
+  // Blocks: P = p (0:3), T = θ (3:6), B = v (6:9), O = ω (9:12), R = footholds (12:20).
+  // Fx = I + E with E[P,B] = Δt I, E[T,O] = Δt I, and for X ∈ {P, R}: E[T,X] = Δt² G_X, E[O,X] = Δt G_X
+  // (G_P = I_W⁻¹ Σ[fᵢ]×, G_Rᵢ = −(I_W⁻¹[fᵢ]×)_xy). Fu_j = L + U A_j, L = [αI; 0; γI; 0], U = [0; Δt²I; 0; ΔtI].
+  const double dt = config_.dt, dt2 = dt * dt, alpha = dt2 / robot_.mass, gamma = dt / robot_.mass;
+  const int nu = static_cast<int>(Fu.cols());
+  const bool coupled = variant_ != Variant::Linear, footsteps = variant_ == Variant::Footsteps;
+  using Cols3 = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxState, 3>;
+  using Rows3 = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxState>;
+  const Matrix3 GP = Fx.block<3, 3>(9, 0) / dt;                             // I_W⁻¹ Σ[fᵢ]×
+  const Eigen::Matrix<double, 3, 8> GR = footsteps ? Eigen::Matrix<double, 3, 8>(Fx.block<3, 8>(9, 12) / dt)
+                                                   : Eigen::Matrix<double, 3, 8>::Zero();
+  // W = V Fx = V + V E (all inner dimensions are 3: coefficient-based products)
+  const Cols3 Z = dt2 * V.middleCols<3>(3) + dt * V.middleCols<3>(9);
+  W = V;
+  W.middleCols<3>(6) += dt * V.middleCols<3>(0);
+  W.middleCols<3>(9) += dt * V.middleCols<3>(3);
+  if (coupled) W.leftCols<3>() += Z.lazyProduct(GP);
+  if (footsteps) W.middleCols<8>(12) += Z.lazyProduct(GR);
+  // FxᵀVFx = W + Eᵀ W
+  const Rows3 Zr = dt2 * W.middleRows<3>(3) + dt * W.middleRows<3>(9);
+  FxVFx = W;
+  FxVFx.middleRows<3>(6) += dt * W.middleRows<3>(0);
+  FxVFx.middleRows<3>(9) += dt * W.middleRows<3>(3);
+  if (coupled) FxVFx.topRows<3>() += GP.transpose().lazyProduct(Zr);
+  if (footsteps) FxVFx.middleRows<8>(12) += GR.transpose().lazyProduct(Zr);
+  // Fuᵀ V Fx and Fuᵀ V Fu, foot by foot
+  const Rows3 Lw = alpha * W.middleRows<3>(0) + gamma * W.middleRows<3>(6);
+  const Cols3 VL = alpha * V.middleCols<3>(0) + gamma * V.middleCols<3>(6);
+  const int nc = nu / 3;
+  std::array<Matrix3, kFeet> A, a, b;
+  for (int j = 0; j < nc; ++j) {
+    A[j] = Fu.block<3, 3>(9, 3 * j) / dt;
+    FuVFx.middleRows<3>(3 * j) = Lw + A[j].transpose().lazyProduct(Zr);
+    const Cols3 Y = VL + Z.lazyProduct(A[j]);
+    a[j] = alpha * Y.middleRows<3>(0) + gamma * Y.middleRows<3>(6);
+    b[j] = dt2 * Y.middleRows<3>(3) + dt * Y.middleRows<3>(9);
+  }
+  for (int k = 0; k < nc; ++k) {
+    for (int j = 0; j < nc; ++j) FuVFu.block<3, 3>(3 * k, 3 * j) = a[j] + A[k].transpose() * b[j];
+  }
+}
+
 void CentroidalFormulation::stepDynamics(const StepSpec& step, const Eigen::Ref<const StateVector>& x,
                                          const Eigen::Ref<const ControlVector>& du, Eigen::Ref<StateVector> next) const {
   next = x;

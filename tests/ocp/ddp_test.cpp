@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "ocp/mpc.hpp"
 #include "support/lq_kkt.hpp"
 #include "support/ocp_fixture.hpp"
@@ -74,14 +76,16 @@ TEST(Fddp, RandomLqProblemIsSolvedExactlyInOneIteration) {
 // Builds the MPC problem of one update (the same code path as DdpMpc) for direct inspection.
 struct MpcCase {
   CentroidalFormulation f;
-  DdpMpc mpc;
+  std::unique_ptr<DdpMpc> owner;
+  DdpMpc& mpc;
   MpcInput input;
   GaitSchedule gait{GaitType::Trot};
   MpcCase(Variant v, const Twist2d& ref, DdpSettings settings = {})
-      : f(OcpConfig{}, soloConstants(), v), mpc(f, settings) {
+      : f(OcpConfig{}, soloConstants(), v), owner(std::make_unique<DdpMpc>(f, settings)), mpc(*owner) {
     input.height = soloComHeight();
     input.x0[2] = input.height;
-    input.feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
+    const FootVectors feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
+    for (int i = 0; i < kFeet; ++i) input.feet[i] = feet[i];  // (a whole-array move trips a GCC 12 false warning)
     input.reference = ref;
     input.x0[6] = ref.vx;
     input.velocity = Vector3(ref.vx, ref.vy, 0.0);

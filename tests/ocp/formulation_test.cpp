@@ -1,5 +1,7 @@
 #include "ocp/formulation.hpp"
 
+#include "ocp/ddp.hpp"
+
 #include <gtest/gtest.h>
 
 #include "support/numdiff.hpp"
@@ -60,6 +62,34 @@ TEST_P(FormulationTest, DynamicsDerivativesMatchFiniteDifferences) {
     const Eigen::MatrixXd numFu = centralJacobianOf([&](const Eigen::VectorXd& u) { return next(c.x, u); }, c.u);
     EXPECT_TRUE(numFx.isApprox(Eigen::MatrixXd(Fx), 1e-8)) << variantName(GetParam()) << "\n" << numFx - Eigen::MatrixXd(Fx);
     EXPECT_TRUE(numFu.isApprox(Eigen::MatrixXd(Fu), 1e-8)) << variantName(GetParam());
+  }
+}
+
+TEST_P(FormulationTest, StructuredValueProductsEqualTheDenseOnes) {
+  unsigned seed = 40;
+  for (const Contacts& contacts : kContactSets) {
+    const Case c = randomCase(f, ++seed, contacts);
+    const int nx = f.nx(), nu = c.node.nu();
+    ActionData d;
+    d.resize(nx, nu);
+    f.dynamicsDerivatives(c.node, c.x, c.u, d.Fx, d.Fu);
+    const Eigen::MatrixXd R = Eigen::MatrixXd::Random(nx, nx);
+    const MatrixXX V = R * R.transpose();
+    MatrixXX W(nx, nx), FxVFx(nx, nx), Wd(nx, nx), FxVFxd(nx, nx);
+    MatrixUX FuVFx(nu, nx), FuVFxd(nu, nx);
+    MatrixUU FuVFu(nu, nu), FuVFud(nu, nu);
+    f.valueProducts(d.Fx, d.Fu, V, W, FxVFx, FuVFx, FuVFu);
+    struct Dense final : ActionModel {  // the generic products of the base class
+      int nx() const override { return 0; }
+      int nu() const override { return 0; }
+      void calc(ActionData&, const Eigen::Ref<const StateVector>&, const Eigen::Ref<const ControlVector>&) const override {}
+      void calcDiff(ActionData&, const Eigen::Ref<const StateVector>&, const Eigen::Ref<const ControlVector>&) const override {}
+    } dense;
+    dense.valueProducts(d, V, Wd, FxVFxd, FuVFxd, FuVFud);
+    EXPECT_TRUE(W.isApprox(Wd, 1e-13));
+    EXPECT_TRUE(FxVFx.isApprox(FxVFxd, 1e-13));
+    EXPECT_TRUE(FuVFx.isApprox(FuVFxd, 1e-13));
+    EXPECT_TRUE(FuVFu.isApprox(FuVFud, 1e-13));
   }
 }
 

@@ -19,6 +19,7 @@ enum class Variant {
 Variant parseVariant(const std::string& name);  ///< "linear", "nonlinear", "footsteps"; throws naming the value
 std::string variantName(Variant v);
 
+/// Defaults in ocp/configs/default.yaml (kept equal by a test).
 /// Every parameter of the centroidal OCP (the paper's values by default; `../shared` is not read: the
 /// values are written here). Units SI; forces in N.
 struct OcpConfig {

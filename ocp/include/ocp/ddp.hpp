@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "robot/config.hpp"
 #include "ocp/types.hpp"
 
 namespace ocp {
@@ -35,6 +36,10 @@ class ActionModel {
   /// Every derivative at (x, u) (calc has been called at the same point).
   virtual void calcDiff(ActionData& d, const Eigen::Ref<const StateVector>& x,
                         const Eigen::Ref<const ControlVector>& u) const = 0;
+  /// The backward pass's products for a symmetric V: W = V Fx, FxᵀVFx, FuᵀVFx, FuᵀVFu. Dense here; a
+  /// model whose Fx, Fu have structure (the centroidal dynamics) overrides it.
+  virtual void valueProducts(const ActionData& d, const MatrixXX& V, MatrixXX& W, MatrixXX& FxVFx, MatrixUX& FuVFx,
+                             MatrixUU& FuVFu) const;
 };
 
 struct DdpSettings {
@@ -46,6 +51,28 @@ struct DdpSettings {
   double regularizationMin = 1e-9, regularizationMax = 1e9, regularizationFactor = 10.0;
   double acceptStep = 0.1;       ///< Armijo: actual ≥ acceptStep × expected decrease
   double minStep = 1.0 / 1024.0; ///< smallest line-search step
+
+  template <class V>
+  void fields(V& v) {
+    v("max_iterations", maxIterations);
+    v("stop_tolerance", stopTolerance);
+    v("gap_tolerance", gapTolerance);
+    v("regularization_min", regularizationMin);
+    v("regularization_max", regularizationMax);
+    v("regularization_factor", regularizationFactor);
+    v("accept_step", acceptStep);
+    v("min_step", minStep);
+  }
+  void validate() const {
+    using robot::config::require;
+    require(maxIterations >= 0, "max_iterations", maxIterations, ">= 0");
+    require(stopTolerance >= 0.0, "stop_tolerance", stopTolerance, ">= 0");
+    require(regularizationMin > 0.0 && regularizationMin < regularizationMax, "regularization_min", regularizationMin,
+            "> 0 and below regularization_max");
+    require(regularizationFactor > 1.0, "regularization_factor", regularizationFactor, "> 1");
+    require(acceptStep > 0.0 && acceptStep < 1.0, "accept_step", acceptStep, "in (0, 1)");
+    require(minStep > 0.0 && minStep <= 1.0, "min_step", minStep, "in (0, 1]");
+  }
 };
 
 enum class DdpStatus { Converged, MaxIterations, LineSearchFailed, RegularizationFailed, NotFinite };

@@ -51,6 +51,11 @@ class CentroidalFormulation {
   void dynamicsDerivatives(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
                            const Eigen::Ref<const ControlVector>& u, Eigen::Ref<MatrixXX> Fx,
                            Eigen::Ref<MatrixXU> Fu) const;
+  /// The DDP backward pass's products W = V Fx, FxᵀVFx, FuᵀVFx, FuᵀVFu for the Fx, Fu of
+  /// dynamicsDerivatives, using their structure (Fx = I + a few Δt-scaled 3×3 blocks; each foot's Fu
+  /// column block = L + U Aⱼ with Aⱼ = I_W⁻¹[rⱼ − c]×): O(n²) instead of O(n³) per product.
+  void valueProducts(const MatrixXX& Fx, const MatrixXU& Fu, const MatrixXX& V, MatrixXX& W, MatrixXX& FxVFx,
+                     MatrixUX& FuVFx, MatrixUU& FuVFu) const;
   void stepDynamics(const StepSpec& step, const Eigen::Ref<const StateVector>& x,
                     const Eigen::Ref<const ControlVector>& du, Eigen::Ref<StateVector> next) const;
   /// Fx = I, Fu = the selection of the moved foothold coordinates.

@@ -21,7 +21,7 @@ struct MpcInput {
 /// The MPC's answer.
 struct MpcSolution {
   bool ok = false;
-  std::string status;
+  const char* status = "";  ///< the solver's status word (a literal: no allocation)
   int iterations = 0;
   double cost = 0.0;
   double solveSeconds = 0.0;

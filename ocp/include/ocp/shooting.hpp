@@ -16,6 +16,10 @@ class CentroidalRunningModel final : public ActionModel {
   int nu() const override { return node_.nu(); }
   void calc(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
   void calcDiff(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
+  void valueProducts(const ActionData& d, const MatrixXX& V, MatrixXX& W, MatrixXX& FxVFx, MatrixUX& FuVFx,
+                     MatrixUU& FuVFu) const override {
+    f_.valueProducts(d.Fx, d.Fu, V, W, FxVFx, FuVFx, FuVFu);
+  }
 
  private:
   const CentroidalFormulation& f_;

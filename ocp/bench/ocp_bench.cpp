@@ -1,0 +1,133 @@
+// MPC speed. The inputs of a closed-loop run (the forward scenario on the CVODE centroidal plant) are
+// recorded once and replayed, so every timed update is a genuine warm-started one.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+
+#include "ocp/mpc.hpp"
+#include "robot/robot.hpp"
+#include "sim/centroidal_plant.hpp"
+
+namespace {
+
+using namespace ocp;
+
+const RobotConstants& constants() {
+  static const RobotConstants c = RobotConstants::fromModel(robot::solo12::loadModel(), robot::solo12::qInit());
+  return c;
+}
+
+struct Recording {
+  std::vector<MpcInput> inputs;  // update k runs at gait phase k mod 24
+};
+
+// The forward scenario in closed loop with the given MPC; returns every MPC input.
+Recording record(Variant variant, int horizon) {
+  OcpConfig config;
+  config.horizon = horizon;
+  const CentroidalFormulation f(config, constants(), variant);
+  DdpMpc mpc(f, DdpSettings{});
+  GaitSchedule gait(GaitType::Trot);
+  const VelocityProfile profile = VelocityProfile::named("forward");
+  const RobotConstants& rc = constants();
+  sim::CentroidalPlant plant(rc.mass, rc.inertia, Vector3(0, 0, -rc.gravity));
+  const double h = 0.2176 + 0.0155 + rc.comInBase.z();
+  sim::CentroidalPlant::State s0;
+  s0.p = Vector3(0, 0, h);
+  plant.reset(s0);
+  FootVectors feet = zeroFeet();
+  for (int i = 0; i < kFeet; ++i) feet[i] = Vector3(rc.shoulders[i].x(), rc.shoulders[i].y(), config.footholdHeight);
+  Recording rec;
+  Contacts before = gait.at(0);
+  std::vector<FootVectors> lastFootholds;
+  for (int k = 0; k * config.dt < profile.duration(); ++k) {
+    const auto& s = plant.state();
+    const Contacts now = gait.at(0);
+    for (int i = 0; i < kFeet; ++i) {
+      if (now[i] && !before[i] && !lastFootholds.empty()) feet[i] = lastFootholds[1][i];
+    }
+    before = now;
+    MpcInput in;
+    in.x0 << s.p, robot::rpyFromRotation(s.R), s.v, s.w;
+    in.feet = feet;
+    in.velocity = Vector3(s.v.x(), s.v.y(), 0.0);
+    in.reference = profile.at(k * config.dt);
+    in.height = h;
+    rec.inputs.push_back(in);
+    const MpcSolution& sol = mpc.update(in, gait);
+    lastFootholds = sol.footholds;
+    sim::CentroidalPlant::Forces forces{}, points{};
+    for (int i = 0; i < kFeet; ++i) forces[i] = sol.forces[i], points[i] = feet[i];
+    plant.step(config.dt, forces, points);
+    gait.roll();
+  }
+  return rec;
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))];
+}
+
+// One iteration = one whole replay of the 10 s scenario (500 warm-started updates); counters report the
+// per-update median and p95 (µs) and the mean iterations per update.
+void BM_DdpMpcUpdate(benchmark::State& st) {
+  const Variant variant = static_cast<Variant>(st.range(0));
+  const Recording rec = record(variant, 24);
+  const CentroidalFormulation f(OcpConfig{}, constants(), variant);
+  DdpMpc mpc(f, DdpSettings{});
+  std::vector<double> times;
+  double iterations = 0.0;
+  int updates = 0, failures = 0;
+  for (auto _ : st) {
+    GaitSchedule gait(GaitType::Trot);
+    mpc.reset();
+    for (const MpcInput& in : rec.inputs) {
+      const MpcSolution& s = mpc.update(in, gait);
+      times.push_back(s.solveSeconds * 1e6);
+      iterations += s.iterations;
+      failures += !s.ok;
+      ++updates;
+      gait.roll();
+    }
+  }
+  st.counters["median_us"] = percentile(times, 0.5);
+  st.counters["p95_us"] = percentile(times, 0.95);
+  st.counters["iterations"] = iterations / updates;
+  if (failures) st.SkipWithError("an MPC update failed");
+  st.SetLabel(variantName(variant));
+}
+BENCHMARK(BM_DdpMpcUpdate)->Arg(0)->Arg(1)->Arg(2)->ArgName("variant")->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The cost of one FDDP iteration (derivatives, backward pass, forward rollout): a mid-scenario problem
+// solved with the stopping test disabled and a fixed number of iterations, at several horizons.
+void BM_DdpIteration(benchmark::State& st) {
+  const Variant variant = static_cast<Variant>(st.range(0));
+  const int horizon = static_cast<int>(st.range(1));
+  const Recording rec = record(variant, horizon);
+  OcpConfig config;
+  config.horizon = horizon;
+  const CentroidalFormulation f(config, constants(), variant);
+  DdpSettings settings;
+  settings.maxIterations = 10;
+  settings.stopTolerance = 0.0;
+  settings.gapTolerance = -1.0;  // every step a full infeasible-mode step: exactly 10 iterations
+  DdpMpc mpc(f, settings);
+  GaitSchedule gait(GaitType::Trot);
+  const int k0 = 250;  // 5 s: walking at 0.8 m/s
+  for (int k = 0; k < k0; ++k) gait.roll();
+  int iterations = 0;
+  for (auto _ : st) iterations += mpc.update(rec.inputs[k0], gait).iterations;
+  st.counters["us_per_iteration"] = benchmark::Counter(
+      iterations, benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::kIs1000);
+  st.SetLabel(variantName(variant) + " N=" + std::to_string(horizon));
+}
+BENCHMARK(BM_DdpIteration)
+    ->ArgsProduct({{0, 1, 2}, {24}})
+    ->ArgsProduct({{1}, {12, 48, 96}})
+    ->ArgNames({"variant", "horizon"})
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,34 @@
+// The MPC runs at 50 Hz inside the 1 kHz loop: after its first update (which sizes every buffer), an
+// update allocates nothing. Built against ocp_nomalloc (EIGEN_RUNTIME_NO_MALLOC).
+#include <gtest/gtest.h>
+
+#include "ocp/mpc.hpp"
+#include "support/allocation_guard.hpp"
+#include "support/ocp_fixture.hpp"
+
+using namespace ocp;
+
+TEST(NoMalloc, MpcUpdatesDoNotAllocate) {
+  for (Variant v : {Variant::Linear, Variant::Nonlinear, Variant::Footsteps}) {
+    const CentroidalFormulation f(OcpConfig{}, soloConstants(), v);
+    DdpMpc mpc(f, DdpSettings{});
+    GaitSchedule gait(GaitType::Trot);
+    MpcInput in;
+    in.height = soloComHeight();
+    in.x0[2] = in.height;
+    in.feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
+    in.reference = {0.3, 0.0, 0.1};
+    mpc.update(in, gait);  // sizes the buffers
+    long allocations = 0;
+    int iterations = 0;
+    for (int k = 0; k < 30; ++k) {
+      gait.roll();
+      in.x0[6] = 0.01 * k;
+      testing_support::NoMallocScope guard;
+      iterations += mpc.update(in, gait).iterations;
+      allocations += guard.count();
+    }
+    EXPECT_EQ(allocations, 0) << variantName(v);
+    EXPECT_GT(iterations, 0);  // the solver did work
+  }
+}
