@@ -1,5 +1,9 @@
 # ocp: the centroidal OCP written once (formulation), its DDP transcription (penalty form) and our
 # FDDP solver, the gait, reference and footstep planners, and the MPC around them. Depends on robot.
+find_package(PkgConfig REQUIRED)
+# Debian's Ipopt has no CMake config; pkg-config supplies -DHAVE_CSTDDEF (needed by IpSmartPtr.hpp).
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
 function(solo_ocp_library name robot_library)
   add_library(${name} ${ARGN}
     src/gait.cpp
@@ -7,9 +11,11 @@ function(solo_ocp_library name robot_library)
     src/formulation.cpp
     src/ddp.cpp
     src/shooting.cpp
-    src/mpc.cpp)
+    src/mpc.cpp
+    src/centroidal_nlp.cpp
+    src/ipopt_mpc.cpp)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(${name} PUBLIC ${robot_library} PRIVATE solo_warnings)
+  target_link_libraries(${name} PUBLIC ${robot_library} PRIVATE PkgConfig::IPOPT solo_warnings)
   target_compile_definitions(${name} PUBLIC SOLO_OCP_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
 endfunction()
 

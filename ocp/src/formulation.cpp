@@ -129,6 +129,20 @@ void CentroidalFormulation::dynamicsDerivatives(const NodeSpec& node, const Eige
   (void)n;
 }
 
+void CentroidalFormulation::dynamicsHessian(const NodeSpec& node, const Eigen::Ref<const Vector12>& lambda,
+                                            Eigen::Ref<MatrixUX> Hux) const {
+  if (variant_ == Variant::Linear) return;
+  const double dt = config_.dt;
+  const Vector3 mu = node.inertiaInverse.transpose() * (dt * dt * lambda.segment<3>(3) + dt * lambda.segment<3>(9));
+  const Matrix3 M = skew(mu);
+  for (int i = 0, j = 0; i < kFeet; ++i) {
+    if (!node.contacts[i]) continue;
+    Hux.block<3, 3>(3 * j, 0) -= M;
+    if (variant_ == Variant::Footsteps) Hux.block<3, 2>(3 * j, 12 + 2 * i) += M.leftCols<2>();
+    ++j;
+  }
+}
+
 void CentroidalFormulation::valueProducts(const MatrixXX& Fx, const MatrixXU& Fu, const MatrixXX& V, MatrixXX& W,
                                           MatrixXX& FxVFx, MatrixUX& FuVFx, MatrixUU& FuVFu) const {
   // Blocks: P = p (0:3), T = θ (3:6), B = v (6:9), O = ω (9:12), R = footholds (12:20).

@@ -4,13 +4,31 @@
 
 namespace ocp {
 
+void planHorizon(const CentroidalFormulation& f, const MpcInput& input, const GaitSchedule& gait, Horizon& h) {
+  const OcpConfig& c = f.config();
+  const int N = c.horizon;
+  planReference(input.x0.head<3>(), input.x0[5], input.reference, input.height, c.dt, N, h.xref);
+  planFootholds(c, f.robot(), gait, h.xref, input.feet, input.velocity, input.reference, input.height, h.footholds);
+  h.nodes.resize(N + 1);
+  h.touchdown.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    const Contacts now = gait.at(k);
+    h.nodes[k] = f.makeNode(now, h.footholds[k], h.xref[k]);
+    Contacts td{};
+    if (k > 0) {
+      const Contacts before = gait.at(k - 1);
+      for (int i = 0; i < kFeet; ++i) td[i] = now[i] && !before[i];
+    }
+    h.touchdown[k] = td;
+  }
+}
+
 DdpMpc::DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& settings)
     : f_(formulation),
       settings_(settings),
       N_(formulation.config().horizon),
       running_(N_, CentroidalRunningModel(formulation)),
       steps_(N_ + 1, StepModel(formulation)),
-      stepActive_(N_ + 1, false),
       terminal_(formulation),
       runningPos_(N_ + 1, 0),
       stepPos_(N_ + 1, -1),
@@ -21,40 +39,30 @@ DdpMpc::DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& sett
       prevStepU_(N_ + 1),
       prevStep_(N_ + 1, false) {
   sequence_.reserve(2 * N_ + 1);
-  solution_.contacts.resize(N_);
+  solution_.contacts.resize(N_ + 1);
   solution_.footholds.resize(N_ + 1);
   solution_.forceTrajectory.resize(N_);
   solution_.states.resize(N_ + 1);
 }
 
 void DdpMpc::build(const MpcInput& input, const GaitSchedule& gait) {
-  const OcpConfig& c = f_.config();
-  planReference(input.x0.head<3>(), input.x0[5], input.reference, input.height, c.dt, N_, xref_);
-  planFootholds(c, f_.robot(), gait, xref_, input.feet, input.velocity, input.reference, input.height, footholds_);
+  planHorizon(f_, input, gait, horizon_);
   const bool footsteps = f_.variant() == Variant::Footsteps;
   sequence_.clear();
   for (int k = 0; k <= N_; ++k) {
-    const Contacts now = gait.at(k);
-    Contacts touchdown{};
-    bool any = false;
-    if (footsteps && k > 0) {
-      const Contacts before = gait.at(k - 1);
-      for (int i = 0; i < kFeet; ++i) any |= touchdown[i] = now[i] && !before[i];
-    }
-    stepActive_[k] = any;
+    const bool step = footsteps && stanceCount(horizon_.touchdown[k]) > 0;
     stepPos_[k] = -1;
-    if (any) {
-      steps_[k].setStep({touchdown});
+    if (step) {
+      steps_[k].setStep({horizon_.touchdown[k]});
       stepPos_[k] = static_cast<int>(sequence_.size());
       sequence_.push_back(&steps_[k]);
     }
     runningPos_[k] = static_cast<int>(sequence_.size());
-    const NodeSpec node = f_.makeNode(now, footholds_[k], xref_[k]);
     if (k < N_) {
-      running_[k].setNode(node);
+      running_[k].setNode(horizon_.nodes[k]);
       sequence_.push_back(&running_[k]);
     } else {
-      terminal_.setNode(node);
+      terminal_.setNode(horizon_.nodes[k]);
     }
   }
   // x0, with the footholds of the footstep variant: stance feet where they stand, the others at the
@@ -63,7 +71,7 @@ void DdpMpc::build(const MpcInput& input, const GaitSchedule& gait) {
   x0_.head<12>() = input.x0;
   if (footsteps) {
     for (int i = 0; i < kFeet; ++i) {
-      const Vector3 r = gait.at(0)[i] ? input.feet[i] : footholds_[0][i];
+      const Vector3 r = gait.at(0)[i] ? input.feet[i] : horizon_.footholds[0][i];
       x0_.segment<2>(12 + 2 * i) = r.head<2>();
     }
   }
@@ -89,7 +97,7 @@ void DdpMpc::guess(const MpcInput&) {
     } else if (hasPrevious_) {
       x = prevX_[N_];
     } else {
-      x.head<12>() = xref_[k];
+      x.head<12>() = horizon_.xref[k];
     }
     xs[runningPos_[k]] = x;
     if (stepPos_[k] >= 0) {
@@ -132,18 +140,18 @@ const MpcSolution& DdpMpc::update(const MpcInput& input, const GaitSchedule& gai
   s.status = toString(result_.status);
   s.iterations = result_.iterations;
   s.cost = result_.cost;
-  s.reference = xref_;
+  s.reference = horizon_.xref;
   const std::vector<StateVector>& xs = solver_.xs();
   const std::vector<ControlVector>& us = solver_.us();
   for (int k = 0; k <= N_; ++k) {
     const StateVector& x = xs[runningPos_[k]];
     s.states[k] = x.head<12>();
     for (int i = 0; i < kFeet; ++i) {
-      s.footholds[k][i] = f_.variant() == Variant::Footsteps ? f_.foothold(running_[0].node(), i, x) : footholds_[k][i];
+      s.footholds[k][i] = f_.variant() == Variant::Footsteps ? f_.foothold(running_[0].node(), i, x) : horizon_.footholds[k][i];
     }
+    s.contacts[k] = horizon_.nodes[k].contacts;
     if (k == N_) break;
     const NodeSpec& node = running_[k].node();
-    s.contacts[k] = node.contacts;
     const ControlVector& u = us[runningPos_[k]];
     for (int i = 0, j = 0; i < kFeet; ++i) {
       s.forceTrajectory[k][i] = node.contacts[i] ? Vector3(u.segment<3>(3 * j++)) : Vector3::Zero();

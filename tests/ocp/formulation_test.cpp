@@ -65,6 +65,30 @@ TEST_P(FormulationTest, DynamicsDerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST_P(FormulationTest, DynamicsHessianMatchesFiniteDifferencesOfTheJacobian) {
+  unsigned seed = 60;
+  for (const Contacts& contacts : kContactSets) {
+    const Case c = randomCase(f, ++seed, contacts);
+    const int nx = f.nx(), nu = c.node.nu();
+    const Vector12 lambda = Vector12::Random();
+    MatrixUX H = MatrixUX::Zero(nu, nx);
+    f.dynamicsHessian(c.node, lambda, H);
+    // d/dx of (λᵀ Fu(x, u))ᵀ: the mixed second derivatives
+    const Eigen::MatrixXd num = centralJacobianOf(
+        [&](const Eigen::VectorXd& x) {
+          MatrixXX Fx(nx, nx);
+          MatrixXU Fu(nx, nu);
+          f.dynamicsDerivatives(c.node, x, c.u, Fx, Fu);
+          return Eigen::VectorXd(Fu.topRows<12>().transpose() * lambda);
+        },
+        c.x);
+    EXPECT_NEAR((num - Eigen::MatrixXd(H)).norm(), 0.0, 1e-7 * (1.0 + num.norm())) << num << "\n\n" << H;
+    if (GetParam() != Variant::Linear) {
+      EXPECT_GT(H.norm(), 0.0);
+    }
+  }
+}
+
 TEST_P(FormulationTest, StructuredValueProductsEqualTheDenseOnes) {
   unsigned seed = 40;
   for (const Contacts& contacts : kContactSets) {

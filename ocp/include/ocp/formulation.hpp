@@ -51,6 +51,10 @@ class CentroidalFormulation {
   void dynamicsDerivatives(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
                            const Eigen::Ref<const ControlVector>& u, Eigen::Ref<MatrixXX> Fx,
                            Eigen::Ref<MatrixXU> Fu) const;
+  /// Σₘ λₘ ∇²fₘ over the 12 centroidal rows of the next state, ADDED into Hux (nu × nx): f is linear in x
+  /// and in u separately; its bilinear lever-arm terms give ∂²/∂fᵢ∂p = −[μ]× (nonlinear, footsteps) and
+  /// ∂²/∂fᵢ∂rᵢ = ([μ]×)_{:,xy} (footsteps), μ = Δt² I_W⁻ᵀ λ_θ + Δt I_W⁻ᵀ λ_ω. Independent of x and u.
+  void dynamicsHessian(const NodeSpec& node, const Eigen::Ref<const Vector12>& lambda, Eigen::Ref<MatrixUX> Hux) const;
   /// The DDP backward pass's products W = V Fx, FxᵀVFx, FuᵀVFx, FuᵀVFu for the Fx, Fu of
   /// dynamicsDerivatives, using their structure (Fx = I + a few Δt-scaled 3×3 blocks; each foot's Fu
   /// column block = L + U Aⱼ with Aⱼ = I_W⁻¹[rⱼ − c]×): O(n²) instead of O(n³) per product.

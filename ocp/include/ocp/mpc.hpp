@@ -26,12 +26,22 @@ struct MpcSolution {
   double cost = 0.0;
   double solveSeconds = 0.0;
   FootVectors forces = zeroFeet();                    ///< node 0 (N, MPC frame); zero on swing feet
-  std::vector<Contacts> contacts;                          ///< node 0..N−1
+  std::vector<Contacts> contacts;                          ///< node 0..N
   std::vector<std::array<Vector3, kFeet>> footholds;       ///< node 0..N: heuristic, or optimised (footsteps)
   std::vector<std::array<Vector3, kFeet>> forceTrajectory; ///< node 0..N−1
   std::vector<Vector12> states;                            ///< predicted x_0..x_N
   std::vector<Vector12> reference;                         ///< x*_0..x*_N
 };
+
+/// The node data of one MPC update, shared by every transcription: the reference, the heuristic
+/// footholds, one NodeSpec per node 0..N, and the feet touching down at each node (k ≥ 1).
+struct Horizon {
+  std::vector<Vector12> xref;
+  std::vector<FootVectors> footholds;
+  std::vector<NodeSpec> nodes;
+  std::vector<Contacts> touchdown;
+};
+void planHorizon(const CentroidalFormulation& f, const MpcInput& input, const GaitSchedule& gait, Horizon& h);
 
 /// A centroidal MPC, whatever its solver: the controller swaps implementations by name.
 class CentroidalMpc {
@@ -62,15 +72,13 @@ class DdpMpc final : public CentroidalMpc {
   DdpSettings settings_;
   int N_;
   std::vector<CentroidalRunningModel> running_;
-  std::vector<StepModel> steps_;  // steps_[k]: the step node before running node k (used if stepActive_[k])
-  std::vector<bool> stepActive_;
+  std::vector<StepModel> steps_;  // steps_[k]: the step node before running node k (if stepPos_[k] ≥ 0)
   CentroidalTerminalModel terminal_;
   std::vector<const ActionModel*> sequence_;
   std::vector<int> runningPos_, stepPos_;  // position in the sequence of running node k / its step node
   FddpSolver solver_;
   StateVector x0_;
-  std::vector<Vector12> xref_;
-  std::vector<std::array<Vector3, kFeet>> footholds_;
+  Horizon horizon_;
   // previous solution, by running-node time: state entering node k, its control, its step length
   std::vector<StateVector> prevX_, prevPreStepX_;
   std::vector<ControlVector> prevU_, prevStepU_;

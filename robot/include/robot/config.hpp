@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -61,6 +62,10 @@ template <class T>
 struct IsVector : std::false_type {};
 template <class T>
 struct IsVector<std::vector<T>> : std::true_type {};
+template <class T>
+struct IsMap : std::false_type {};
+template <class T>
+struct IsMap<std::map<std::string, T>> : std::true_type {};
 
 inline std::string join(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
@@ -108,6 +113,16 @@ class Reader {
       }
       value.resize(n);
       for (int i = 0; i < n; ++i) readValue(node[i], path + "[" + std::to_string(i) + "]", value[i]);
+    } else if constexpr (IsMap<T>::value) {
+      // an open set of keys (e.g. a solver's own option names): checked by whoever applies them
+      if (!node.IsMap()) throw ConfigError("key '" + path + "': expected a mapping");
+      value.clear();
+      for (const auto& kv : node) {
+        const std::string key = kv.first.as<std::string>();
+        typename T::mapped_type item{};
+        readValue(kv.second, join(path, key), item);
+        value[key] = item;
+      }
     } else if constexpr (IsVector<T>::value) {
       if (!node.IsSequence()) throw ConfigError("key '" + path + "': expected a list");
       value.clear();
@@ -154,6 +169,13 @@ class Writer {
       out << YAML::Flow << YAML::BeginSeq;
       for (int i = 0; i < value.size(); ++i) out << value[i];
       out << YAML::EndSeq;
+    } else if constexpr (IsMap<T>::value) {
+      out << YAML::BeginMap;
+      for (const auto& [key, item] : value) {
+        out << YAML::Key << key << YAML::Value;
+        writeValue(out, item);
+      }
+      out << YAML::EndMap;
     } else if constexpr (IsVector<T>::value) {
       out << YAML::BeginSeq;
       for (const auto& item : value) writeValue(out, item);

@@ -1,0 +1,73 @@
+#pragma once
+// The project's contribution over the paper: the same OCP as a sparse NLP with HARD constraints,
+// solved by Ipopt with exact sparse derivatives, warm-started inside the 50 Hz MPC.
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "ocp/mpc.hpp"
+
+namespace ocp {
+
+/// MUMPS (Ipopt's only linear solver here) is not thread-safe: every Ipopt solve in the process, and
+/// the destruction of every Ipopt application, holds this lock. Parallel sweeps use processes.
+std::mutex& ipoptMutex();
+
+/// Ipopt's options by Ipopt's own names (values as text: each is applied as an integer, a number or
+/// a string, whichever Ipopt accepts; an option Ipopt rejects is an error naming it).
+struct IpoptSettings {
+  double deadline = 0.015;  ///< s of wall time per update (Ipopt 3.11 has none of its own); 0: no deadline
+  bool warmStart = true;    ///< start from the previous solution shifted, primal and dual
+  std::map<std::string, std::string> options = {
+      {"tol", "1e-6"}, {"max_iter", "100"}, {"mu_strategy", "monotone"}, {"hessian_approximation", "exact"},
+      {"linear_solver", "mumps"}, {"print_level", "0"}, {"sb", "yes"}, {"mumps_mem_percent", "10"}};
+  /// Applied on top of `options` for warm-started solves: the recipe that makes interior-point warm starts pay.
+  std::map<std::string, std::string> warmOptions = {
+      {"warm_start_init_point", "yes"}, {"mu_init", "1e-6"},
+      {"warm_start_bound_push", "1e-9"}, {"warm_start_bound_frac", "1e-9"},
+      {"warm_start_slack_bound_push", "1e-9"}, {"warm_start_slack_bound_frac", "1e-9"},
+      {"warm_start_mult_bound_push", "1e-9"}};
+
+  template <class V>
+  void fields(V& v) {
+    v("deadline", deadline);
+    v("warm_start", warmStart);
+    v("options", options);
+    v("warm_options", warmOptions);
+  }
+  void validate() const { robot::config::require(deadline >= 0.0, "deadline", deadline, ">= 0 s"); }
+};
+
+/// The transcription (direct multiple shooting): variables x_1..x_N (x_0 is the fixed estimate), the
+/// forces of stance feet only, and in the footstep variant one foothold (x, y) per touchdown in the
+/// horizon; constraints x_{k+1} = f(x_k, f_k) (eq. 16), the friction pyramid |f_x|, |f_y| ≤ μ f_z with
+/// f_min ≤ f_z ≤ f_max (variable bounds), and ‖sh − r‖² ≤ d_lim² for stance feet at nodes 1..N; the
+/// objective keeps ℓ_x, ℓ_f and ℓ_r. Exact Jacobian and Hessian of the Lagrangian from the formulation,
+/// sparsity probed from it once per contact sequence.
+class IpoptMpc final : public CentroidalMpc {
+ public:
+  IpoptMpc(const CentroidalFormulation& formulation, const IpoptSettings& settings);
+  ~IpoptMpc() override;
+  const MpcSolution& update(const MpcInput& input, const GaitSchedule& gait) override;
+  void reset() override;
+  std::string name() const override { return variantName(formulation_.variant()) + "-ipopt"; }
+  /// Ipopt's final barrier parameter of the last solve.
+  double lastMu() const;
+
+  /// Runs Ipopt's own derivative checker (second order) on the problem of this update instead of
+  /// solving it; returns its report. For tests.
+  std::string checkDerivatives(const MpcInput& input, const GaitSchedule& gait);
+
+ private:
+  struct Impl;
+  const CentroidalFormulation& formulation_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The largest violation of the friction pyramid and f_z bounds by the forces of a solution (N), and of
+/// the kinematic limit by its states and footholds (m², nodes 1..N).
+double frictionViolation(const CentroidalFormulation& f, const MpcSolution& s);
+double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s);
+
+}  // namespace ocp

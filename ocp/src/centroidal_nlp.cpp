@@ -1,0 +1,404 @@
+#include "centroidal_nlp.hpp"
+
+#include <random>
+#include <stdexcept>
+
+namespace ocp {
+namespace {
+
+constexpr double kInfinity = 2e19;  // beyond Ipopt's nlp_lower/upper_bound_inf (1e19)
+
+long long pairKey(int row, int col) { return (static_cast<long long>(row) << 32) | static_cast<unsigned>(col); }
+
+}  // namespace
+
+void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const FootVectors& feet) {
+  const int N = static_cast<int>(horizon.nodes.size()) - 1;
+  const bool footsteps = f_.variant() == Variant::Footsteps;
+  const int nxa = f_.nx();
+  x0_ = x0;
+  nodes_.assign(N + 1, Node{});
+  fzVariables_.clear();
+  n_ = m_ = 0;
+  std::array<int, kFeet> current{-1, -1, -1, -1};  // foothold pair in force per foot
+  for (int k = 0; k <= N; ++k) {
+    Node& nd = nodes_[k];
+    nd.spec = horizon.nodes[k];
+    nd.terminal = k == N;
+    const Contacts& c = nd.spec.contacts;
+    if (footsteps) {
+      for (int i = 0; i < kFeet; ++i) {
+        if (horizon.touchdown[k][i]) {
+          nd.rNew[i] = n_;
+          current[i] = n_;
+          n_ += 2;
+        }
+        nd.rVar[i] = c[i] ? current[i] : -1;
+        // a stance foot without a variable stands where it stood at node 0
+        nd.rFixed[i] = (c[i] && current[i] < 0) ? feet[i] : horizon.footholds[k][i];
+      }
+    }
+    if (k >= 1) nd.x = n_, n_ += 12;
+    if (k < N) {
+      nd.u = n_;
+      for (int j = 0; j < stanceCount(c); ++j) fzVariables_.push_back(n_ + 3 * j + 2);
+      n_ += nd.nu();
+    }
+    nd.localToGlobal.assign(nxa + nd.nu(), -1);
+    for (int j = 0; j < 12; ++j) nd.localToGlobal[j] = nd.x >= 0 ? nd.x + j : -1;
+    if (footsteps) {
+      for (int i = 0; i < kFeet; ++i) {
+        if (nd.rVar[i] < 0) continue;
+        nd.localToGlobal[12 + 2 * i] = nd.rVar[i];
+        nd.localToGlobal[13 + 2 * i] = nd.rVar[i] + 1;
+      }
+    }
+    for (int j = 0; j < nd.nu(); ++j) nd.localToGlobal[nxa + j] = nd.u + j;
+  }
+  for (int k = 0; k <= N; ++k) {
+    Node& nd = nodes_[k];
+    const int nc = stanceCount(nd.spec.contacts);
+    if (k < N) {
+      nd.dyn = m_, m_ += 12;
+      nd.fric = m_, m_ += 4 * nc;
+    }
+    if (k >= 1) nd.kin = m_, m_ += nc;
+  }
+  x.assign(n_, 0.0);
+  zL.assign(n_, 0.0);
+  zU.assign(n_, 0.0);
+  lambda.assign(m_, 0.0);
+  probeSparsity();
+}
+
+void CentroidalNlp::localPoint(const Node& nd, const double* z, StateVector& xa, ControlVector& u) const {
+  xa.resize(f_.nx());
+  xa.head<12>() = nd.x >= 0 ? Vector12(Eigen::Map<const Vector12>(z + nd.x)) : x0_;
+  if (f_.variant() == Variant::Footsteps) {
+    for (int i = 0; i < kFeet; ++i) {
+      xa.segment<2>(12 + 2 * i) =
+          nd.rVar[i] >= 0 ? Eigen::Vector2d(z[nd.rVar[i]], z[nd.rVar[i] + 1]) : Eigen::Vector2d(nd.rFixed[i].head<2>());
+    }
+  }
+  u.resize(nd.nu());
+  for (int j = 0; j < nd.nu(); ++j) u[j] = z[nd.u + j];
+}
+
+void CentroidalNlp::nodeHessian(const Node& nd, const StateVector& xa, const ControlVector& u, double sigma,
+                                const double* lam, LocalMatrix& H) const {
+  const int nxa = f_.nx(), nu = nd.nu();
+  H.setZero(nxa + nu, nxa + nu);
+  MatrixXX Hxx = MatrixXX::Zero(nxa, nxa);
+  f_.trackingCost(nd.spec, xa, nullptr, &Hxx);
+  f_.footholdCost(nd.spec, xa, nullptr, &Hxx);
+  Hxx *= sigma;
+  if (nd.kin >= 0) {
+    for (int i = 0, j = 0; i < kFeet; ++i) {
+      if (nd.spec.contacts[i]) f_.kinematic(nd.spec, i, xa, lam[nd.kin + j++], nullptr, &Hxx);
+    }
+  }
+  H.topLeftCorner(nxa, nxa) = Hxx;
+  if (nu > 0) {
+    MatrixUU Huu = MatrixUU::Zero(nu, nu);
+    f_.forceCost(nd.spec, u, nullptr, &Huu);
+    H.bottomRightCorner(nu, nu) = sigma * Huu;
+    // the dynamics rows g = x⁺ − f: their Hessian is −∇²f
+    const Vector12 minusLambda = -Eigen::Map<const Vector12>(lam + nd.dyn);
+    MatrixUX Hux = MatrixUX::Zero(nu, nxa);
+    f_.dynamicsHessian(nd.spec, minusLambda, Hux);
+    H.bottomLeftCorner(nu, nxa) = Hux;
+    H.topRightCorner(nxa, nu) = Hux.transpose();
+  }
+}
+
+void CentroidalNlp::probeSparsity() {
+  // Structural nonzeros, read off the formulation at a random point with random multipliers.
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<double> z(n_), lam(m_);
+  for (double& v : z) v = uni(rng);
+  for (double& v : lam) v = uni(rng);
+  const int nxa = f_.nx();
+  nnzJac_ = 0;
+  std::unordered_map<long long, int> slots;
+  hessRow_.clear();
+  hessCol_.clear();
+  LocalMatrix H;
+  for (Node& nd : nodes_) {
+    StateVector xa;
+    ControlVector u;
+    localPoint(nd, z.data(), xa, u);
+    const int nu = nd.nu(), nloc = nxa + nu;
+    nd.jacDynamics.clear();
+    nd.jacFriction.clear();
+    nd.jacKinematic.clear();
+    nd.hessian.clear();
+    if (nd.dyn >= 0) {
+      nd.identity = nnzJac_;  // the identity on x_{k+1}
+      nnzJac_ += 12;
+      MatrixXX Fx(nxa, nxa);
+      MatrixXU Fu(nxa, nu);
+      f_.dynamicsDerivatives(nd.spec, xa, u, Fx, Fu);
+      for (int r = 0; r < 12; ++r) {
+        for (int c = 0; c < nloc; ++c) {
+          const double v = c < nxa ? Fx(r, c) : Fu(r, c - nxa);
+          if (v != 0.0 && nd.localToGlobal[c] >= 0) nd.jacDynamics.push_back({r, c, nnzJac_++});
+        }
+      }
+      const auto& C = f_.frictionMatrix();
+      for (int j = 0; j < nu / 3; ++j) {
+        for (int r = 0; r < 4; ++r) {
+          for (int c = 0; c < 3; ++c) {
+            if (C(r, c) != 0.0) nd.jacFriction.push_back({4 * j + r, nxa + 3 * j + c, nnzJac_++});
+          }
+        }
+      }
+    }
+    if (nd.kin >= 0) {
+      for (int i = 0, j = 0; i < kFeet; ++i) {
+        if (!nd.spec.contacts[i]) continue;
+        StateVector g = StateVector::Zero(nxa);
+        f_.kinematic(nd.spec, i, xa, 1.0, &g, nullptr);
+        for (int c = 0; c < nxa; ++c) {
+          if (g[c] != 0.0 && nd.localToGlobal[c] >= 0) nd.jacKinematic.push_back({j, c, nnzJac_++});
+        }
+        ++j;
+      }
+    }
+    nodeHessian(nd, xa, u, 1.0, lam.data(), H);
+    for (int a = 0; a < nloc; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        const int ga = nd.localToGlobal[a], gb = nd.localToGlobal[b];
+        if (H(a, b) == 0.0 || ga < 0 || gb < 0) continue;
+        const int row = std::max(ga, gb), col = std::min(ga, gb);
+        const auto [it, fresh] = slots.emplace(pairKey(row, col), static_cast<int>(hessRow_.size()));
+        if (fresh) {
+          hessRow_.push_back(row);
+          hessCol_.push_back(col);
+        }
+        nd.hessian.push_back({a, b, it->second});
+      }
+    }
+  }
+  nnzHess_ = static_cast<int>(hessRow_.size());
+}
+
+Vector12 CentroidalNlp::stateAt(const double* z, int k) const {
+  return nodes_[k].x >= 0 ? Vector12(Eigen::Map<const Vector12>(z + nodes_[k].x)) : x0_;
+}
+
+Vector3 CentroidalNlp::forceAt(const double* z, int k, int foot) const {
+  const Node& nd = nodes_[k];
+  if (nd.terminal || !nd.spec.contacts[foot]) return Vector3::Zero();
+  int j = 0;
+  for (int i = 0; i < foot; ++i) j += nd.spec.contacts[i];
+  return Eigen::Map<const Vector3>(z + nd.u + 3 * j);
+}
+
+Vector3 CentroidalNlp::footholdAt(const double* z, int k, int foot) const {
+  const Node& nd = nodes_[k];
+  if (f_.variant() != Variant::Footsteps) return nd.spec.footholds[foot];
+  if (nd.rVar[foot] >= 0) return {z[nd.rVar[foot]], z[nd.rVar[foot] + 1], f_.config().footholdHeight};
+  return nd.rFixed[foot];
+}
+
+// ---------------------------------------------------------------- TNLP
+
+bool CentroidalNlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                                 IndexStyleEnum& style) {
+  n = n_;
+  m = m_;
+  nnz_jac = nnzJac_;
+  nnz_h = nnzHess_;
+  style = C_STYLE;
+  return true;
+}
+
+bool CentroidalNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index,
+                                    Ipopt::Number* gl, Ipopt::Number* gu) {
+  std::fill(xl, xl + n_, -kInfinity);
+  std::fill(xu, xu + n_, kInfinity);
+  for (int i : fzVariables_) xl[i] = f_.config().fzMin, xu[i] = f_.config().fzMax;
+  for (const Node& nd : nodes_) {
+    const int nc = stanceCount(nd.spec.contacts);
+    if (nd.dyn >= 0) {
+      std::fill(gl + nd.dyn, gl + nd.dyn + 12, 0.0);
+      std::fill(gu + nd.dyn, gu + nd.dyn + 12, 0.0);
+      std::fill(gl + nd.fric, gl + nd.fric + 4 * nc, -kInfinity);
+      std::fill(gu + nd.fric, gu + nd.fric + 4 * nc, 0.0);
+    }
+    if (nd.kin >= 0) {
+      std::fill(gl + nd.kin, gl + nd.kin + nc, -kInfinity);
+      std::fill(gu + nd.kin, gu + nd.kin + nc, 0.0);
+    }
+  }
+  return true;
+}
+
+bool CentroidalNlp::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x0, bool init_z, Ipopt::Number* z_L,
+                                       Ipopt::Number* z_U, Ipopt::Index, bool init_lambda, Ipopt::Number* lambda0) {
+  if (init_x) std::copy(x.begin(), x.end(), x0);
+  if (init_z) {
+    if (!initialiseDuals) return false;
+    std::copy(zL.begin(), zL.end(), z_L);
+    std::copy(zU.begin(), zU.end(), z_U);
+  }
+  if (init_lambda) {
+    if (!initialiseDuals) return false;
+    std::copy(lambda.begin(), lambda.end(), lambda0);
+  }
+  return true;
+}
+
+bool CentroidalNlp::eval_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number& obj) {
+  obj = 0.0;
+  StateVector xa;
+  ControlVector u;
+  for (const Node& nd : nodes_) {
+    localPoint(nd, z, xa, u);
+    obj += f_.trackingCost(nd.spec, xa, nullptr, nullptr) + f_.footholdCost(nd.spec, xa, nullptr, nullptr);
+    if (!nd.terminal) obj += f_.forceCost(nd.spec, u, nullptr, nullptr);
+  }
+  return std::isfinite(obj);
+}
+
+bool CentroidalNlp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number* grad) {
+  std::fill(grad, grad + n_, 0.0);
+  const int nxa = f_.nx();
+  StateVector xa, gx;
+  ControlVector u, gu;
+  for (const Node& nd : nodes_) {
+    localPoint(nd, z, xa, u);
+    gx.setZero(nxa);
+    f_.trackingCost(nd.spec, xa, &gx, nullptr);
+    f_.footholdCost(nd.spec, xa, &gx, nullptr);
+    for (int c = 0; c < nxa; ++c) {
+      if (nd.localToGlobal[c] >= 0) grad[nd.localToGlobal[c]] += gx[c];
+    }
+    if (nd.terminal) continue;
+    gu.setZero(nd.nu());
+    f_.forceCost(nd.spec, u, &gu, nullptr);
+    for (int j = 0; j < nd.nu(); ++j) grad[nd.u + j] += gu[j];
+  }
+  return true;
+}
+
+bool CentroidalNlp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Index, Ipopt::Number* g) {
+  StateVector xa, next;
+  ControlVector u;
+  const auto& C = f_.frictionMatrix();
+  for (int k = 0; k < static_cast<int>(nodes_.size()); ++k) {
+    const Node& nd = nodes_[k];
+    localPoint(nd, z, xa, u);
+    if (nd.dyn >= 0) {
+      next.resize(f_.nx());
+      f_.dynamics(nd.spec, xa, u, next);
+      const int xn = nodes_[k + 1].x;
+      for (int j = 0; j < 12; ++j) g[nd.dyn + j] = z[xn + j] - next[j];
+      for (int j = 0; j < nd.nu() / 3; ++j) {
+        const Eigen::Vector4d rows = C.topRows<4>() * u.segment<3>(3 * j);
+        for (int r = 0; r < 4; ++r) g[nd.fric + 4 * j + r] = rows[r];
+      }
+    }
+    if (nd.kin >= 0) {
+      for (int i = 0, j = 0; i < kFeet; ++i) {
+        if (nd.spec.contacts[i]) g[nd.kin + j++] = f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr);
+      }
+    }
+  }
+  return true;
+}
+
+bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Index, Ipopt::Index,
+                               Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) {
+  const int nxa = f_.nx();
+  if (!values) {
+    for (int k = 0; k < static_cast<int>(nodes_.size()); ++k) {
+      const Node& nd = nodes_[k];
+      for (int j = 0; nd.identity >= 0 && j < 12; ++j) {
+        iRow[nd.identity + j] = nd.dyn + j;
+        jCol[nd.identity + j] = nodes_[k + 1].x + j;
+      }
+      for (const Entry& en : nd.jacDynamics) iRow[en.index] = nd.dyn + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
+      for (const Entry& en : nd.jacFriction) iRow[en.index] = nd.fric + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
+      for (const Entry& en : nd.jacKinematic) iRow[en.index] = nd.kin + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
+    }
+    return true;
+  }
+  StateVector xa, g;
+  ControlVector u;
+  MatrixXX Fx;
+  MatrixXU Fu;
+  const auto& C = f_.frictionMatrix();
+  for (const Node& nd : nodes_) {
+    localPoint(nd, z, xa, u);
+    if (nd.dyn >= 0) {
+      std::fill(values + nd.identity, values + nd.identity + 12, 1.0);
+      Fx.resize(nxa, nxa);
+      Fu.resize(nxa, nd.nu());
+      f_.dynamicsDerivatives(nd.spec, xa, u, Fx, Fu);
+      for (const Entry& en : nd.jacDynamics) {
+        values[en.index] = -(en.localCol < nxa ? Fx(en.localRow, en.localCol) : Fu(en.localRow, en.localCol - nxa));
+      }
+      for (const Entry& en : nd.jacFriction) values[en.index] = C(en.localRow % 4, (en.localCol - nxa) % 3);
+    }
+    if (nd.kin >= 0) {
+      int row = -1;
+      for (int i = 0; i < kFeet; ++i) {
+        if (!nd.spec.contacts[i]) continue;
+        ++row;
+        g.setZero(nxa);
+        f_.kinematic(nd.spec, i, xa, 1.0, &g, nullptr);
+        for (const Entry& en : nd.jacKinematic) {
+          if (en.localRow == row) values[en.index] = g[en.localCol];
+        }
+      }
+    }
+  }
+  return true;
+}
+
+bool CentroidalNlp::eval_h(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number sigma, Ipopt::Index,
+                           const Ipopt::Number* lam, bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                           Ipopt::Number* values) {
+  if (!values) {
+    for (int s = 0; s < nnzHess_; ++s) iRow[s] = hessRow_[s], jCol[s] = hessCol_[s];
+    return true;
+  }
+  std::fill(values, values + nnzHess_, 0.0);
+  StateVector xa;
+  ControlVector u;
+  for (const Node& nd : nodes_) {
+    localPoint(nd, z, xa, u);
+    nodeHessian(nd, xa, u, sigma, lam, Hlocal_);
+    for (const Entry& en : nd.hessian) values[en.index] += Hlocal_(en.localRow, en.localCol);
+  }
+  return true;
+}
+
+void CentroidalNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index, const Ipopt::Number* z,
+                                      const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index,
+                                      const Ipopt::Number*, const Ipopt::Number* lambda0, Ipopt::Number obj,
+                                      const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
+  solverStatus = status;
+  objective = obj;
+  std::copy(z, z + n_, x.begin());
+  std::copy(z_L, z_L + n_, zL.begin());
+  std::copy(z_U, z_U + n_, zU.begin());
+  std::copy(lambda0, lambda0 + m_, lambda.begin());
+}
+
+bool CentroidalNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number,
+                                          Ipopt::Number, Ipopt::Number mu, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                                          Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                                          Ipopt::IpoptCalculatedQuantities*) {
+  iterations = iter;
+  finalMu = mu;
+  if (std::chrono::steady_clock::now() > deadline) {
+    deadlineHit = true;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace ocp

@@ -1,0 +1,106 @@
+#pragma once
+// The Ipopt transcription of one horizon (internal to ocp/; see ocp/ipopt_mpc.hpp for the maths).
+#include <coin/IpTNLP.hpp>
+
+#include <chrono>
+#include <unordered_map>
+#include <vector>
+
+#include "ocp/mpc.hpp"
+
+namespace ocp {
+
+class CentroidalNlp final : public Ipopt::TNLP {
+ public:
+  explicit CentroidalNlp(const CentroidalFormulation& f) : f_(f) {}
+
+  /// Lays out the variables and constraints of this horizon and probes their sparsity. `feet`: where
+  /// the feet in stance at node 0 stand (their footholds are fixed).
+  void setup(const Vector12& x0, const Horizon& horizon, const FootVectors& feet);
+
+  // ---- layout, by role (−1: not a variable / not a constraint) ----
+  int nodes() const { return static_cast<int>(nodes_.size()) - 1; }
+  int varX(int k) const { return nodes_[k].x; }
+  int varU(int k) const { return nodes_[k].u; }
+  int varFoothold(int k, int foot) const { return nodes_[k].rNew[foot]; }  ///< pair created at touchdown node k
+  int rowDynamics(int k) const { return nodes_[k].dyn; }
+  int rowFriction(int k) const { return nodes_[k].fric; }  ///< 4 rows per stance foot, foot order
+  int rowKinematic(int k) const { return nodes_[k].kin; }  ///< 1 row per stance foot, foot order
+  int numVariables() const { return n_; }
+  int numConstraints() const { return m_; }
+
+  // ---- the starting point (set before a solve) and the solution (after it) ----
+  std::vector<double> x, zL, zU, lambda;  ///< starting point in, solution out
+  bool initialiseDuals = false;           ///< pass zL, zU, lambda as the starting duals (warm start)
+  double objective = 0.0;
+  Ipopt::SolverReturn solverStatus = Ipopt::UNASSIGNED;
+  int iterations = 0;
+  double finalMu = 0.0;
+  /// Wall-clock deadline of the running solve (the intermediate callback stops Ipopt past it).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  bool deadlineHit = false;
+
+  /// The centroidal state x_k (x_0 is the fixed estimate), the force of foot i at node k, the foothold of
+  /// foot i at node k, read from a primal vector.
+  Vector12 stateAt(const double* z, int k) const;
+  Vector3 forceAt(const double* z, int k, int foot) const;
+  Vector3 footholdAt(const double* z, int k, int foot) const;
+
+  // ---- Ipopt::TNLP ----
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override;
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m, Ipopt::Number* gl,
+                       Ipopt::Number* gu) override;
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x0, bool init_z, Ipopt::Number* z_L,
+                          Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda0) override;
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* z, bool new_x, Ipopt::Number& obj) override;
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* z, bool new_x, Ipopt::Number* grad) override;
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* z, bool new_x, Ipopt::Index m, Ipopt::Number* g) override;
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* z, bool new_x, Ipopt::Index m, Ipopt::Index nele,
+                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override;
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* z, bool new_x, Ipopt::Number sigma, Ipopt::Index m,
+              const Ipopt::Number* lambda0, bool new_lambda, Ipopt::Index nele, Ipopt::Index* iRow, Ipopt::Index* jCol,
+              Ipopt::Number* values) override;
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* z, const Ipopt::Number* z_L,
+                         const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda0,
+                         Ipopt::Number obj, const Ipopt::IpoptData* data, Ipopt::IpoptCalculatedQuantities* cq) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr,
+                             Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number d_norm, Ipopt::Number reg,
+                             Ipopt::Number alpha_du, Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
+                             const Ipopt::IpoptData* data, Ipopt::IpoptCalculatedQuantities* cq) override;
+
+ private:
+  struct Entry {
+    int localRow, localCol, index;  // index: position in the values array (Jacobian) or slot (Hessian)
+  };
+  struct Node {
+    NodeSpec spec;
+    bool terminal = false;
+    int x = -1, u = -1;                 // first variable of x_k, u_k
+    std::array<int, kFeet> rNew{-1, -1, -1, -1};  // foothold pair created at this node
+    std::array<int, kFeet> rVar{-1, -1, -1, -1};  // foothold pair in force at this node (stance feet)
+    FootVectors rFixed = zeroFeet();    // footholds that are not variables
+    int dyn = -1, fric = -1, kin = -1;
+    int identity = -1;                  // first Jacobian entry of the identity on x_{k+1}
+    std::vector<int> localToGlobal;     // local [x_aug (nx), u (nu)] → variable (−1: fixed)
+    std::vector<Entry> jacDynamics, jacFriction, jacKinematic, hessian;
+    int nu() const { return terminal ? 0 : spec.nu(); }
+  };
+
+  // local evaluations of node k at the primal z
+  void localPoint(const Node& node, const double* z, StateVector& xa, ControlVector& u) const;
+  using LocalMatrix = BoundedMatrix<kMaxState + kMaxControl, kMaxState + kMaxControl>;
+  void nodeHessian(const Node& node, const StateVector& xa, const ControlVector& u, double sigma, const double* lam,
+                   LocalMatrix& H) const;
+  void probeSparsity();
+
+  const CentroidalFormulation& f_;
+  Vector12 x0_ = Vector12::Zero();
+  std::vector<Node> nodes_;
+  int n_ = 0, m_ = 0, nnzJac_ = 0, nnzHess_ = 0;
+  std::vector<int> hessRow_, hessCol_;
+  std::vector<int> fzVariables_;  // the f_z variables (bounded by f_min, f_max)
+  LocalMatrix Hlocal_;  // evaluation scratch (bounded: eval_* do not allocate)
+};
+
+}  // namespace ocp

@@ -1,0 +1,302 @@
+#include "ocp/ipopt_mpc.hpp"
+
+#include <coin/IpIpoptApplication.hpp>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "centroidal_nlp.hpp"
+
+namespace ocp {
+
+std::mutex& ipoptMutex() {
+  static std::mutex m;
+  return m;
+}
+
+namespace {
+
+const char* statusName(Ipopt::ApplicationReturnStatus s, bool deadline) {
+  if (s == Ipopt::User_Requested_Stop && deadline) return "deadline";
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "success";
+    case Ipopt::Solved_To_Acceptable_Level: return "acceptable";
+    case Ipopt::Infeasible_Problem_Detected: return "infeasible";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "search-direction-too-small";
+    case Ipopt::Diverging_Iterates: return "diverging";
+    case Ipopt::User_Requested_Stop: return "user-stop";
+    case Ipopt::Feasible_Point_Found: return "feasible-point";
+    case Ipopt::Maximum_Iterations_Exceeded: return "max-iterations";
+    case Ipopt::Restoration_Failed: return "restoration-failed";
+    case Ipopt::Error_In_Step_Computation: return "step-computation-error";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "max-cpu-time";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "not-enough-degrees-of-freedom";
+    case Ipopt::Invalid_Problem_Definition: return "invalid-problem";
+    case Ipopt::Invalid_Option: return "invalid-option";
+    case Ipopt::Invalid_Number_Detected: return "invalid-number";
+    default: return "ipopt-error";
+  }
+}
+
+// Sets one option by Ipopt's name: integer, number or string, whichever Ipopt accepts.
+void setOption(Ipopt::OptionsList& options, const std::string& name, const std::string& value) {
+  char* end = nullptr;
+  const long asInt = std::strtol(value.c_str(), &end, 10);
+  if (end && *end == '\0' && !value.empty() && options.SetIntegerValue(name, static_cast<Ipopt::Index>(asInt))) return;
+  const double asNumber = std::strtod(value.c_str(), &end);
+  if (end && *end == '\0' && !value.empty() && options.SetNumericValue(name, asNumber)) return;
+  if (options.SetStringValue(name, value)) return;
+  throw robot::config::ConfigError("Ipopt option '" + name + "' = '" + value +
+                                   "' was rejected by Ipopt (unknown name, wrong type or out of range)");
+}
+
+}  // namespace
+
+struct IpoptMpc::Impl {
+  const CentroidalFormulation& f;
+  IpoptSettings settings;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<CentroidalNlp> nlp;
+  Horizon horizon;
+  int N;
+  // the previous solution by role, for the shifted warm start
+  struct Previous {
+    bool valid = false;
+    std::vector<Vector12> x, lamDyn;
+    std::vector<FootVectors> u, r;
+    std::vector<std::array<double, kFeet>> zL, zU, lamKin;
+    std::vector<std::array<Eigen::Vector4d, kFeet>> lamFric;
+    std::vector<Contacts> contacts, touchdown;
+  } prev;
+  MpcSolution solution;
+
+  Impl(const CentroidalFormulation& formulation, const IpoptSettings& s)
+      : f(formulation), settings(s), N(formulation.config().horizon) {
+    settings.validate();
+    app = new Ipopt::IpoptApplication(false);
+    for (const auto& [name, value] : settings.options) setOption(*app->Options(), name, value);
+    if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
+    for (const auto& [name, value] : settings.warmOptions) setOption(*app->Options(), name, value);  // checked
+    setOption(*app->Options(), "warm_start_init_point", "no");
+    nlp = new CentroidalNlp(formulation);
+    prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.u.resize(N + 1), prev.r.resize(N + 1);
+    prev.zL.resize(N + 1), prev.zU.resize(N + 1), prev.lamKin.resize(N + 1), prev.lamFric.resize(N + 1);
+    prev.contacts.resize(N + 1), prev.touchdown.resize(N + 1);
+    solution.contacts.resize(N + 1);
+    solution.footholds.resize(N + 1);
+    solution.forceTrajectory.resize(N);
+    solution.states.resize(N + 1);
+  }
+
+  ~Impl() {
+    const std::lock_guard<std::mutex> lock(ipoptMutex());
+    nlp = nullptr;
+    app = nullptr;
+  }
+
+  // The starting point: the previous solution shifted by one node (node k ← node k + 1), by role;
+  // where there is none, the reference, m g / n_c, zero multipliers.
+  void startingPoint(const MpcInput& input) {
+    CentroidalNlp& p = *nlp;
+    const double weight = f.robot().mass * f.robot().gravity;
+    const bool warm = settings.warmStart && prev.valid;
+    p.initialiseDuals = warm;
+    std::fill(p.zL.begin(), p.zL.end(), 0.0);
+    std::fill(p.zU.begin(), p.zU.end(), 0.0);
+    std::fill(p.lambda.begin(), p.lambda.end(), 0.0);
+    for (int k = 0; k <= N; ++k) {
+      const int from = std::min(k + 1, N);  // the node of the previous horizon at the same time
+      const NodeSpec& node = horizon.nodes[k];
+      if (p.varX(k) >= 0) {
+        const Vector12 x = warm ? prev.x[from] : horizon.xref[k];
+        for (int j = 0; j < 12; ++j) p.x[p.varX(k) + j] = x[j];
+      }
+      for (int i = 0; i < kFeet; ++i) {
+        if (p.varFoothold(k, i) >= 0) {
+          const bool same = warm && k + 1 <= N && prev.touchdown[k + 1][i];
+          const Vector3 r = same ? prev.r[k + 1][i] : horizon.footholds[k][i];
+          p.x[p.varFoothold(k, i)] = r.x();
+          p.x[p.varFoothold(k, i) + 1] = r.y();
+        }
+      }
+      if (k < N) {
+        const int nc = stanceCount(node.contacts);
+        const bool sameNode = warm && k + 1 < N && prev.contacts[k + 1] == node.contacts;
+        for (int i = 0, j = 0; i < kFeet; ++i) {
+          if (!node.contacts[i]) continue;
+          const int v = p.varU(k) + 3 * j;
+          const Vector3 u = sameNode ? prev.u[k + 1][i] : Vector3(0.0, 0.0, weight / nc);
+          for (int c = 0; c < 3; ++c) p.x[v + c] = u[c];
+          p.zL[v + 2] = sameNode ? prev.zL[k + 1][i] : 1e-3;
+          p.zU[v + 2] = sameNode ? prev.zU[k + 1][i] : 1e-3;
+          if (sameNode) {
+            for (int r = 0; r < 4; ++r) p.lambda[p.rowFriction(k) + 4 * j + r] = prev.lamFric[k + 1][i][r];
+          }
+          ++j;
+        }
+        if (warm && k + 1 < N) {
+          for (int j = 0; j < 12; ++j) p.lambda[p.rowDynamics(k) + j] = prev.lamDyn[k + 1][j];
+        }
+      }
+      if (p.rowKinematic(k) >= 0 && warm && k + 1 <= N && prev.contacts[k + 1] == node.contacts) {
+        for (int i = 0, j = 0; i < kFeet; ++i) {
+          if (node.contacts[i]) p.lambda[p.rowKinematic(k) + j++] = prev.lamKin[k + 1][i];
+        }
+      }
+    }
+    (void)input;
+  }
+
+  void store() {
+    const CentroidalNlp& p = *nlp;
+    for (int k = 0; k <= N; ++k) {
+      const NodeSpec& node = horizon.nodes[k];
+      prev.contacts[k] = node.contacts;
+      prev.touchdown[k] = horizon.touchdown[k];
+      prev.x[k] = p.stateAt(p.x.data(), k);
+      for (int i = 0, j = 0; i < kFeet; ++i) {
+        prev.r[k][i] = p.footholdAt(p.x.data(), k, i);
+        if (k < N && node.contacts[i]) {
+          const int v = p.varU(k) + 3 * j;
+          prev.u[k][i] = Vector3(p.x[v], p.x[v + 1], p.x[v + 2]);
+          prev.zL[k][i] = p.zL[v + 2];
+          prev.zU[k][i] = p.zU[v + 2];
+          for (int r = 0; r < 4; ++r) prev.lamFric[k][i][r] = p.lambda[p.rowFriction(k) + 4 * j + r];
+        }
+        if (p.rowKinematic(k) >= 0 && node.contacts[i]) prev.lamKin[k][i] = p.lambda[p.rowKinematic(k) + j];
+        if (node.contacts[i]) ++j;
+      }
+      if (k < N) {
+        for (int j = 0; j < 12; ++j) prev.lamDyn[k][j] = p.lambda[p.rowDynamics(k) + j];
+      }
+    }
+  }
+
+  Ipopt::ApplicationReturnStatus solve(bool warm) {
+    const std::lock_guard<std::mutex> lock(ipoptMutex());
+    setOption(*app->Options(), "warm_start_init_point", warm ? "yes" : "no");
+    if (warm) {
+      for (const auto& [name, value] : settings.warmOptions) setOption(*app->Options(), name, value);
+    } else {
+      const auto mu = settings.options.find("mu_init");
+      setOption(*app->Options(), "mu_init", mu == settings.options.end() ? "0.1" : mu->second);
+    }
+    nlp->deadlineHit = false;
+    nlp->iterations = 0;
+    nlp->deadline = settings.deadline > 0.0
+                        ? std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                                 std::chrono::duration<double>(settings.deadline))
+                        : std::chrono::steady_clock::time_point::max();
+    return app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  }
+};
+
+IpoptMpc::IpoptMpc(const CentroidalFormulation& formulation, const IpoptSettings& settings)
+    : formulation_(formulation), impl_(std::make_unique<Impl>(formulation, settings)) {}
+
+IpoptMpc::~IpoptMpc() = default;
+
+void IpoptMpc::reset() { impl_->prev.valid = false; }
+
+double IpoptMpc::lastMu() const { return impl_->nlp->finalMu; }
+
+const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& gait) {
+  Impl& m = *impl_;
+  const auto start = std::chrono::steady_clock::now();
+  planHorizon(formulation_, input, gait, m.horizon);
+  m.nlp->setup(input.x0, m.horizon, input.feet);
+  const bool warm = m.settings.warmStart && m.prev.valid;
+  m.startingPoint(input);
+  const Ipopt::ApplicationReturnStatus status = m.solve(warm);
+  const CentroidalNlp& p = *m.nlp;
+  MpcSolution& s = m.solution;
+  s.status = statusName(status, p.deadlineHit);
+  s.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  s.iterations = p.iterations;
+  s.cost = p.objective;
+  s.reference = m.horizon.xref;
+  for (int k = 0; k <= m.N; ++k) {
+    s.states[k] = p.stateAt(p.x.data(), k);
+    for (int i = 0; i < kFeet; ++i) s.footholds[k][i] = p.footholdAt(p.x.data(), k, i);
+    s.contacts[k] = m.horizon.nodes[k].contacts;
+    if (k == m.N) break;
+    for (int i = 0; i < kFeet; ++i) s.forceTrajectory[k][i] = p.forceAt(p.x.data(), k, i);
+  }
+  s.forces = s.forceTrajectory[0];
+  if (s.ok) {
+    m.store();
+    m.prev.valid = true;
+  } else {
+    m.prev.valid = false;  // never warm-start from a failed solve
+  }
+  s.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+std::string IpoptMpc::checkDerivatives(const MpcInput& input, const GaitSchedule& gait) {
+  Impl& m = *impl_;
+  planHorizon(formulation_, input, gait, m.horizon);
+  m.nlp->setup(input.x0, m.horizon, input.feet);
+  m.prev.valid = false;
+  m.startingPoint(input);
+  for (double& v : m.nlp->x) v += 1e-2;  // away from the reference, where some terms vanish
+  const std::string path = "/tmp/solo12_ipopt_derivative_check_" + std::to_string(::getpid()) + ".txt";
+  {
+    // Ipopt opens its output file in Initialize: a separate application
+    const std::lock_guard<std::mutex> lock(ipoptMutex());
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
+    Ipopt::OptionsList& o = *app->Options();
+    setOption(o, "derivative_test", "second-order");
+    setOption(o, "derivative_test_tol", "1e-5");
+    setOption(o, "derivative_test_print_all", "no");
+    // at our point, not a random one 10 away (where the objective is ~1e4 and small gradient entries
+    // drown in the finite differences' round-off)
+    setOption(o, "point_perturbation_radius", "0");
+    setOption(o, "max_iter", "0");
+    setOption(o, "output_file", path);
+    setOption(o, "file_print_level", "5");
+    setOption(o, "print_level", "0");
+    setOption(o, "sb", "yes");
+    if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
+    app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(m.nlp)));
+  }
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::remove(path.c_str());
+  return text.str();
+}
+
+double frictionViolation(const CentroidalFormulation& f, const MpcSolution& s) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < s.forceTrajectory.size(); ++k) {
+    for (int i = 0; i < kFeet; ++i) {
+      if (!s.contacts[k][i]) continue;
+      const auto g = f.frictionMatrix() * s.forceTrajectory[k][i] - f.frictionBound();
+      worst = std::max(worst, g.maxCoeff());
+    }
+  }
+  return worst;
+}
+
+double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s) {
+  double worst = 0.0;
+  for (std::size_t k = 1; k < s.states.size(); ++k) {
+    const Contacts& c = s.contacts[k];
+    StateVector x(f.nx());
+    x.head<12>() = s.states[k];
+    NodeSpec node = f.makeNode(c, s.footholds[k], s.reference[k]);
+    if (f.nx() == 20) {
+      for (int i = 0; i < kFeet; ++i) x.segment<2>(12 + 2 * i) = s.footholds[k][i].head<2>();
+    }
+    for (int i = 0; i < kFeet; ++i) {
+      if (c[i]) worst = std::max(worst, f.kinematic(node, i, x, 1.0, nullptr, nullptr));
+    }
+  }
+  return worst;
+}
+
+}  // namespace ocp

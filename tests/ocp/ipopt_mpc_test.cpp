@@ -1,0 +1,239 @@
+#include "ocp/ipopt_mpc.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "sim/centroidal_plant.hpp"
+#include "support/ocp_fixture.hpp"
+
+using namespace ocp;
+
+namespace {
+
+MpcInput standingInput(const Twist2d& ref, double vx0 = 0.0) {
+  MpcInput in;
+  in.height = soloComHeight();
+  in.x0[2] = in.height;
+  in.x0[6] = vx0;
+  const FootVectors feet = feetUnderShoulders(0, 0, 0, OcpConfig{}.footholdHeight);
+  for (int i = 0; i < kFeet; ++i) in.feet[i] = feet[i];
+  in.reference = ref;
+  in.velocity = Vector3(vx0, 0.0, 0.0);
+  return in;
+}
+
+IpoptSettings precise() {
+  IpoptSettings s;
+  s.deadline = 0.0;
+  s.options["tol"] = "1e-10";
+  s.options["max_iter"] = "1000";
+  return s;
+}
+
+class IpoptVariants : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(IpoptVariants, IpoptsOwnSecondOrderDerivativeCheckerFindsNoError) {
+  OcpConfig config;
+  config.horizon = 8;  // the checker's Hessian differences cost O(n²): a short horizon has every term
+  const CentroidalFormulation f(config, soloConstants(), GetParam());
+  IpoptMpc mpc(f, IpoptSettings{});
+  GaitSchedule gait(GaitType::Trot);
+  for (int k = 0; k < 9; ++k) gait.roll();  // a touchdown inside the 8 nodes
+  const std::string report = mpc.checkDerivatives(standingInput({0.3, 0.1, 0.2}, 0.2), gait);
+  EXPECT_NE(report.find("Starting derivative checker for second derivatives"), std::string::npos) << report;
+  EXPECT_NE(report.find("No errors detected by derivative checker."), std::string::npos) << report;
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, IpoptVariants,
+                         ::testing::Values(Variant::Linear, Variant::Nonlinear, Variant::Footsteps),
+                         [](const auto& param) { return variantName(param.param); });
+
+TEST(IpoptMpc, WithoutActiveConstraintsIpoptAndDdpAgree) {
+  // The linear variant with no active constraint is an LQ problem: DDP solves it exactly (it equals the
+  // KKT solve to 2e-13, see ddp_test); Ipopt's interior-point solution must be the same.
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Linear);
+  IpoptMpc ipopt(f, precise());
+  DdpMpc ddp(f, DdpSettings{});
+  const GaitSchedule gait(GaitType::Trot);
+  const MpcInput in = standingInput({0.3, 0.0, 0.2}, 0.3);
+  const MpcSolution a = ipopt.update(in, gait);
+  const MpcSolution b = ddp.update(in, gait);
+  ASSERT_TRUE(a.ok) << a.status;
+  ASSERT_TRUE(b.ok) << b.status;
+  double dx = 0.0, df = 0.0;
+  for (std::size_t k = 0; k < a.states.size(); ++k) dx = std::max(dx, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
+  for (std::size_t k = 0; k < a.forceTrajectory.size(); ++k) {
+    for (int i = 0; i < kFeet; ++i) df = std::max(df, (a.forceTrajectory[k][i] - b.forceTrajectory[k][i]).cwiseAbs().maxCoeff());
+  }
+  std::printf("linear, no active constraint: Ipopt vs DDP, max |Δx| %.2e, max |Δf| %.2e N, costs %.10f / %.10f\n", dx, df,
+              a.cost, b.cost);
+  EXPECT_LT(dx, 1e-6);
+  EXPECT_LT(df, 1e-6 * 25.0);  // relative to the force scale (f_max)
+  EXPECT_NEAR(a.cost, b.cost, 1e-8);
+}
+
+TEST(IpoptMpc, HardConstraintsHoldWhereThePenaltyLetsThemGo) {
+  // A large lateral velocity reference from rest: the tracking wants more lateral force than the
+  // friction pyramid allows. (With heuristic footholds a 2 m/s reference is not even reachable under
+  // the hard kinematic limit — Ipopt reports it infeasible — so the nonlinear variant gets 1 m/s.)
+  for (auto [variant, vy] : {std::pair{Variant::Nonlinear, 1.0}, std::pair{Variant::Footsteps, 2.0}}) {
+    const CentroidalFormulation f(OcpConfig{}, soloConstants(), variant);
+    IpoptMpc ipopt(f, precise());
+    DdpSettings ds;
+    ds.maxIterations = 100;
+    DdpMpc ddp(f, ds);
+    const GaitSchedule gait(GaitType::Trot);
+    const MpcInput in = standingInput({0.0, vy, 0.0});
+    const MpcSolution a = ipopt.update(in, gait);
+    const MpcSolution b = ddp.update(in, gait);
+    ASSERT_TRUE(a.ok) << variantName(variant) << ": " << a.status;
+    const double va = frictionViolation(f, a), vb = frictionViolation(f, b);
+    const double ka = kinematicViolation(f, a), kb = kinematicViolation(f, b);
+    double ratio = 0.0;
+    for (std::size_t k = 0; k < a.forceTrajectory.size(); ++k) {
+      for (int i = 0; i < kFeet; ++i) {
+        if (a.contacts[k][i]) ratio = std::max(ratio, std::abs(a.forceTrajectory[k][i].y()) / a.forceTrajectory[k][i].z());
+      }
+    }
+    std::printf("%s, v* = %.0f m/s sideways: friction-cone violation Ipopt %.2e N, DDP penalty %.2e N; kinematic "
+                "Ipopt %.2e, DDP %.2e m²; Ipopt's largest |f_y|/f_z %.6f (mu = 0.9)\n",
+                variantName(variant).c_str(), vy, va, vb, ka, kb, ratio);
+    EXPECT_LE(va, 1e-6);
+    EXPECT_LE(ka, 1e-6);
+    EXPECT_NEAR(ratio, 0.9, 1e-6);  // the cone is active: the constraint is what limits the motion
+    EXPECT_GT(vb, 1e-4);            // the penalty form trades slipping against tracking
+  }
+}
+
+// Closed loop on the CVODE plant; returns the total iterations of `updates` MPC updates.
+int receding(CentroidalMpc& mpc, const CentroidalFormulation& f, int updates, std::vector<int>* perUpdate = nullptr) {
+  const RobotConstants& rc = soloConstants();
+  sim::CentroidalPlant plant(rc.mass, rc.inertia, Vector3(0, 0, -rc.gravity));
+  sim::CentroidalPlant::State s0;
+  s0.p = Vector3(0, 0, soloComHeight());
+  plant.reset(s0);
+  GaitSchedule gait(GaitType::Trot);
+  FootVectors feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
+  Contacts before = gait.at(0);
+  std::vector<FootVectors> last;
+  int total = 0;
+  for (int k = 0; k < updates; ++k) {
+    const Contacts now = gait.at(0);
+    for (int i = 0; i < kFeet; ++i) {
+      if (now[i] && !before[i] && !last.empty()) feet[i] = last[1][i];
+    }
+    before = now;
+    const auto& s = plant.state();
+    MpcInput in;
+    in.x0 << s.p, robot::rpyFromRotation(s.R), s.v, s.w;
+    for (int i = 0; i < kFeet; ++i) in.feet[i] = feet[i];
+    in.velocity = Vector3(s.v.x(), s.v.y(), 0.0);
+    in.reference = {std::min(0.5, 0.02 * k), 0.0, 0.0};
+    in.height = soloComHeight();
+    const MpcSolution& sol = mpc.update(in, gait);
+    EXPECT_TRUE(sol.ok) << mpc.name() << " update " << k << ": " << sol.status;
+    total += sol.iterations;
+    if (perUpdate) perUpdate->push_back(sol.iterations);
+    last = sol.footholds;
+    sim::CentroidalPlant::Forces forces{}, points{};
+    for (int i = 0; i < kFeet; ++i) forces[i] = sol.forces[i], points[i] = feet[i];
+    plant.step(f.config().dt, forces, points);
+    gait.roll();
+  }
+  return total;
+}
+
+TEST(IpoptMpc, WarmStartsNeedFewerIterations) {
+  for (Variant v : {Variant::Linear, Variant::Footsteps}) {
+    const CentroidalFormulation f(OcpConfig{}, soloConstants(), v);
+    IpoptSettings warmSettings, coldSettings;
+    warmSettings.deadline = coldSettings.deadline = 0.0;  // iterations, not time
+    coldSettings.warmStart = false;
+    IpoptMpc warm(f, warmSettings), cold(f, coldSettings);
+    const int w = receding(warm, f, 50), c = receding(cold, f, 50);
+    std::printf("%s, 50 receding-horizon updates: %d iterations warm-started, %d cold\n", variantName(v).c_str(), w, c);
+    EXPECT_LT(w, c * 2 / 3);
+  }
+}
+
+TEST(IpoptMpc, InfeasibleRequestsEndWithAClearStatusInTime) {
+  const GaitSchedule gait(GaitType::Trot);
+  {
+    OcpConfig config;
+    config.kinematicLimit = 0.1;  // the feet cannot be reached from the base height at all
+    const CentroidalFormulation f(config, soloConstants(), Variant::Footsteps);
+    IpoptSettings s;
+    s.deadline = 0.5;
+    IpoptMpc mpc(f, s);
+    const MpcSolution& sol = mpc.update(standingInput({}), gait);
+    std::printf("kinematic limit 0.1 m: status '%s' after %d iterations, %.3f s\n", sol.status, sol.iterations, sol.solveSeconds);
+    EXPECT_FALSE(sol.ok);
+    EXPECT_STRNE(sol.status, "");
+    EXPECT_LT(sol.solveSeconds, 0.6);
+  }
+  {
+    OcpConfig config;
+    config.fzMax = 10.0;  // below m g / 2 on a trot: the robot cannot be carried, it must sink
+    const CentroidalFormulation f(config, soloConstants(), Variant::Nonlinear);
+    IpoptSettings s;
+    s.deadline = 0.5;
+    IpoptMpc mpc(f, s);
+    const MpcSolution& sol = mpc.update(standingInput({}), gait);
+    std::printf("f_max 10 N on a trot: status '%s', %.3f s, predicted height change %.3f m over the horizon\n",
+                sol.status, sol.solveSeconds, sol.states.back()[2] - sol.states.front()[2]);
+    EXPECT_STRNE(sol.status, "");
+    EXPECT_LT(sol.solveSeconds, 0.6);
+    if (sol.ok) {
+      EXPECT_LE(frictionViolation(f, sol), 1e-6);
+      EXPECT_LT(sol.states.back()[2], sol.states.front()[2]);  // it sinks
+    }
+  }
+}
+
+TEST(IpoptMpc, TheDeadlineIsHonouredAndReported) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  IpoptSettings s;
+  s.deadline = 0.001;
+  IpoptMpc mpc(f, s);
+  const MpcSolution& sol = mpc.update(standingInput({0.4, 0.0, 0.0}), GaitSchedule(GaitType::Trot));
+  EXPECT_FALSE(sol.ok);
+  EXPECT_STREQ(sol.status, "deadline");
+  EXPECT_LT(sol.solveSeconds, 0.01);
+}
+
+TEST(IpoptMpc, ConcurrentSolvesAreSerialisedNotCrashed) {
+  // MUMPS crashes when two threads solve at once: the process-wide lock makes this safe.
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Nonlinear);
+  std::vector<int> ok(2, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t) {
+    threads.emplace_back([&, t] {
+      IpoptSettings s;
+      s.deadline = 0.0;
+      IpoptMpc mpc(f, s);
+      GaitSchedule gait(GaitType::Trot);
+      for (int k = 0; k < 5; ++k, gait.roll()) ok[t] += mpc.update(standingInput({0.1 * t, 0.0, 0.0}), gait).ok;
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(ok[0], 5);
+  EXPECT_EQ(ok[1], 5);
+}
+
+TEST(IpoptMpc, AnOptionIpoptRejectsIsNamed) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Linear);
+  IpoptSettings s;
+  s.options["tolerance"] = "1e-6";
+  try {
+    IpoptMpc mpc(f, s);
+    FAIL() << "an unknown Ipopt option was accepted";
+  } catch (const robot::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'tolerance'"), std::string::npos) << e.what();
+  }
+  s.options.erase("tolerance");
+  s.options["mu_strategy"] = "sideways";
+  EXPECT_THROW(IpoptMpc(f, s), robot::config::ConfigError);
+}
+
+}  // namespace
