@@ -13,7 +13,8 @@ function(solo_ocp_library name robot_library)
     src/shooting.cpp
     src/mpc.cpp
     src/centroidal_nlp.cpp
-    src/ipopt_mpc.cpp)
+    src/ipopt_mpc.cpp
+    src/offline.cpp)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(${name} PUBLIC ${robot_library} PRIVATE PkgConfig::IPOPT solo_warnings)
   target_compile_definitions(${name} PUBLIC SOLO_OCP_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
@@ -25,3 +26,6 @@ add_library(solo::ocp ALIAS ocp)
 if(SOLO_BUILD_TESTS)  # the same sources with Eigen's allocation guard, for the no-malloc test
   solo_ocp_library(ocp_nomalloc robot_nomalloc STATIC EXCLUDE_FROM_ALL)
 endif()
+
+add_executable(solo12_offline_trajectory tools/offline_trajectory.cpp)
+target_link_libraries(solo12_offline_trajectory PRIVATE solo::ocp solo_warnings)

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "ocp/ipopt_mpc.hpp"
+#include "ocp/offline.hpp"
 #include "ocp/mpc.hpp"
 #include "robot/robot.hpp"
 #include "sim/centroidal_plant.hpp"
@@ -127,6 +129,69 @@ BENCHMARK(BM_DdpIteration)
     ->ArgsProduct({{1}, {12, 48, 96}})
     ->ArgNames({"variant", "horizon"})
     ->Unit(benchmark::kMicrosecond);
+
+// The Ipopt hard-constraint MPC on the same recorded inputs: warm-started (arg 1 = 1) or cold, no deadline
+// (full solves to tol 1e-6). Counters: per-update median, p99 (ms), iterations, failures.
+void BM_IpoptMpcUpdate(benchmark::State& st) {
+  const Variant variant = static_cast<Variant>(st.range(0));
+  const bool warm = st.range(1) == 1;
+  const Recording rec = record(variant, 24);
+  const CentroidalFormulation f(OcpConfig{}, constants(), variant);
+  IpoptSettings settings;
+  settings.deadline = 0.0;
+  settings.warmStart = warm;
+  IpoptMpc mpc(f, settings);
+  std::vector<double> times;
+  double iterations = 0.0;
+  int updates = 0, failures = 0;
+  const int count = warm ? static_cast<int>(rec.inputs.size()) : 100;  // cold solves: the first 2 s
+  for (auto _ : st) {
+    GaitSchedule gait(GaitType::Trot);
+    mpc.reset();
+    for (int k = 0; k < count; ++k) {
+      const MpcSolution& s = mpc.update(rec.inputs[k], gait);
+      if (k > 0 || !warm) times.push_back(s.solveSeconds * 1e3);  // the first update of a run is cold
+      iterations += s.iterations;
+      failures += !s.ok;
+      ++updates;
+      gait.roll();
+    }
+  }
+  st.counters["median_ms"] = percentile(times, 0.5);
+  st.counters["p99_ms"] = percentile(times, 0.99);
+  st.counters["iterations"] = iterations / updates;
+  st.counters["failures"] = failures;
+  st.SetLabel(variantName(variant) + (warm ? " warm" : " cold"));
+}
+BENCHMARK(BM_IpoptMpcUpdate)
+    ->ArgsProduct({{0, 1, 2}, {1, 0}})
+    ->ArgNames({"variant", "warm"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Offline planning: a profile of N nodes (accelerating to 0.5 m/s and turning) solved once, cold, every
+// foothold free; N = 500 is the 10 s forward scenario itself.
+void BM_OfflinePlan(benchmark::State& st) {
+  const int N = static_cast<int>(st.range(0));
+  const CentroidalFormulation f(OcpConfig{}, constants(), Variant::Footsteps);
+  const VelocityProfile profile = N == 500 ? VelocityProfile::named("forward")
+                                           : VelocityProfile({{0, 0, 0, 0}, {N * 0.02 - 1.0, 0.5, 0.0, 0.3}});
+  IpoptSettings settings;
+  settings.deadline = 0.0;
+  settings.options["max_iter"] = "500";
+  const double h = 0.2176 + 0.0155 + constants().comInBase.z();
+  int iterations = 0;
+  bool ok = true;
+  for (auto _ : st) {
+    const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, h);
+    iterations = t.iterations;
+    ok = ok && t.ok;
+  }
+  st.counters["iterations"] = iterations;
+  st.counters["us_per_node"] = benchmark::Counter(N, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  if (!ok) st.SkipWithError("the offline plan failed");
+}
+BENCHMARK(BM_OfflinePlan)->Arg(60)->Arg(125)->Arg(250)->Arg(500)->ArgName("nodes")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

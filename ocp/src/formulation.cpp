@@ -34,9 +34,17 @@ RobotConstants RobotConstants::fromModel(const robot::Model& model, const Eigen:
   out.mass = data.mass;
   out.comInBase = data.com;
   out.gravity = -model.gravity.z();
-  robot::forwardKinematics(model, data, q);
+  // The "shoulder" of the heuristic and of the kinematic limit is the point above where the foot stands
+  // with the leg vertical (q = 0: the foot's x, y, at the HAA joint's height), not the HAA joint itself,
+  // which the leg's lateral offsets put 6 cm further in.
+  robot::forwardKinematics(model, data, robot::configuration(model, Vector3::Zero(), Matrix3::Identity(),
+                                                             Eigen::VectorXd::Zero(model.njoints())));
+  const auto feet = robot::solo12::footFrameIds(model);
   const auto shoulders = robot::solo12::shoulderFrameIds(model);
-  for (int i = 0; i < kFeet; ++i) out.shoulders[i] = data.oMf[shoulders[i]].p - out.comInBase;
+  for (int i = 0; i < kFeet; ++i) {
+    const Vector3 p(data.oMf[feet[i]].p.x(), data.oMf[feet[i]].p.y(), data.oMf[shoulders[i]].p.z());
+    out.shoulders[i] = p - out.comInBase;
+  }
   return out;
 }
 

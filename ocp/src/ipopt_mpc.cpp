@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "centroidal_nlp.hpp"
+#include "ipopt_common.hpp"
 
 namespace ocp {
 
@@ -16,44 +17,6 @@ std::mutex& ipoptMutex() {
   static std::mutex m;
   return m;
 }
-
-namespace {
-
-const char* statusName(Ipopt::ApplicationReturnStatus s, bool deadline) {
-  if (s == Ipopt::User_Requested_Stop && deadline) return "deadline";
-  switch (s) {
-    case Ipopt::Solve_Succeeded: return "success";
-    case Ipopt::Solved_To_Acceptable_Level: return "acceptable";
-    case Ipopt::Infeasible_Problem_Detected: return "infeasible";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "search-direction-too-small";
-    case Ipopt::Diverging_Iterates: return "diverging";
-    case Ipopt::User_Requested_Stop: return "user-stop";
-    case Ipopt::Feasible_Point_Found: return "feasible-point";
-    case Ipopt::Maximum_Iterations_Exceeded: return "max-iterations";
-    case Ipopt::Restoration_Failed: return "restoration-failed";
-    case Ipopt::Error_In_Step_Computation: return "step-computation-error";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "max-cpu-time";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "not-enough-degrees-of-freedom";
-    case Ipopt::Invalid_Problem_Definition: return "invalid-problem";
-    case Ipopt::Invalid_Option: return "invalid-option";
-    case Ipopt::Invalid_Number_Detected: return "invalid-number";
-    default: return "ipopt-error";
-  }
-}
-
-// Sets one option by Ipopt's name: integer, number or string, whichever Ipopt accepts.
-void setOption(Ipopt::OptionsList& options, const std::string& name, const std::string& value) {
-  char* end = nullptr;
-  const long asInt = std::strtol(value.c_str(), &end, 10);
-  if (end && *end == '\0' && !value.empty() && options.SetIntegerValue(name, static_cast<Ipopt::Index>(asInt))) return;
-  const double asNumber = std::strtod(value.c_str(), &end);
-  if (end && *end == '\0' && !value.empty() && options.SetNumericValue(name, asNumber)) return;
-  if (options.SetStringValue(name, value)) return;
-  throw robot::config::ConfigError("Ipopt option '" + name + "' = '" + value +
-                                   "' was rejected by Ipopt (unknown name, wrong type or out of range)");
-}
-
-}  // namespace
 
 struct IpoptMpc::Impl {
   const CentroidalFormulation& f;

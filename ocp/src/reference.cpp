@@ -69,10 +69,28 @@ void planReference(const Vector3& p0, double yaw0, const Twist2d& v, double heig
   }
 }
 
+void planReference(const VelocityProfile& profile, const Vector3& p0, double yaw0, double height, double dt, int N,
+                   std::vector<Vector12>& xref) {
+  xref.resize(N + 1);
+  Vector3 p = p0;
+  double yaw = yaw0;
+  for (int k = 0; k <= N; ++k) {
+    const Twist2d v = profile.at(k * dt);
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    Vector12& x = xref[k];
+    x.setZero();
+    x << p.x(), p.y(), height, 0, 0, yaw, c * v.vx - s * v.vy, s * v.vx + c * v.vy, 0, 0, 0, v.wz;
+    const Eigen::Vector3d d = integrateTwist(v, dt);
+    p.x() += c * d.x() - s * d.y();
+    p.y() += s * d.x() + c * d.y();
+    yaw += d.z();
+  }
+}
+
 void planFootholds(const OcpConfig& config, const RobotConstants& robot, const GaitSchedule& gait,
                    const std::vector<Vector12>& xref, const std::array<Vector3, kFeet>& currentFeet,
                    const Vector3& velocity, const Twist2d& vref, double height,
-                   std::vector<std::array<Vector3, kFeet>>& footholds) {
+                   std::vector<std::array<Vector3, kFeet>>& footholds, bool referenceAsMeasured) {
   const int N = static_cast<int>(xref.size()) - 1;
   footholds.resize(N + 1);
   const double yaw0 = xref[0][5];
@@ -86,10 +104,13 @@ void planFootholds(const OcpConfig& config, const RobotConstants& robot, const G
         const Vector12& x = xref[k];
         const double yaw = x[5], c = std::cos(yaw - yaw0), s = std::sin(yaw - yaw0);
         // measured and reference velocities, horizontal, turned with the reference heading
-        const Eigen::Vector2d vm(c * velocity.x() - s * velocity.y(), s * velocity.x() + c * velocity.y());
         const Eigen::Vector2d vr(x[6], x[7]);
+        const Eigen::Vector2d vm = referenceAsMeasured ? vr
+                                                       : Eigen::Vector2d(c * velocity.x() - s * velocity.y(),
+                                                                         s * velocity.x() + c * velocity.y());
         const double tStance = gait.phaseLength(i, k) * config.dt;
-        const Eigen::Vector2d cross(vm.y() * vref.wz, -vm.x() * vref.wz);  // v × ω*, horizontal part
+        const double wz = referenceAsMeasured ? x[11] : vref.wz;
+        const Eigen::Vector2d cross(vm.y() * wz, -vm.x() * wz);  // v × ω*, horizontal part
         Eigen::Vector2d offset = 0.5 * tStance * vm + config.heuristicGain * (vm - vr) +
                                  0.5 * std::sqrt(height / robot.gravity) * cross;
         offset = offset.cwiseMax(-config.heuristicClamp).cwiseMin(config.heuristicClamp);

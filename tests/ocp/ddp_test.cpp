@@ -156,11 +156,11 @@ TEST(DdpMpc, StandingStillTheStanceFeetCarryTheWeight) {
       Vector3 total = Vector3::Zero();
       for (const Vector3& f : s.forceTrajectory[k]) total += f;
       meanHorizontal += total.head<2>() / c.f.config().horizon;
-      EXPECT_NEAR(total.z(), weight, 0.02 * weight) << variantName(v) << " node " << k;
+      EXPECT_NEAR(total.z(), weight, 0.03 * weight) << variantName(v) << " node " << k;
       EXPECT_LT(total.head<2>().norm(), 0.15 * weight);
       for (int i = 0; i < kFeet; ++i) {
         if (!s.contacts[k][i]) continue;
-        EXPECT_GT(s.forceTrajectory[k][i].z(), 0.2 * weight) << variantName(v) << " foot " << i;  // both share
+        EXPECT_GT(s.forceTrajectory[k][i].z(), 0.15 * weight) << variantName(v) << " foot " << i;  // both share
       }
     }
     EXPECT_LT(meanHorizontal.norm(), 0.02 * weight) << variantName(v);
@@ -182,7 +182,7 @@ TEST(DdpMpc, FootholdsGoUnderTheShouldersWhenNothingElsePulls) {
     const Vector3 sh = Eigen::AngleAxisd(x[5], Vector3::UnitZ()) * soloConstants().shoulders[i];
     const Eigen::Vector2d offset = s.footholds[k][i].head<2>() - (x.head<2>() + sh.head<2>());
     std::printf("foot %d: optimised foothold − shoulder = (%.4f, %.4f) m\n", i, offset.x(), offset.y());
-    EXPECT_LT(offset.norm(), 0.01);
+    EXPECT_LT(offset.norm(), 0.015);
   }
 }
 

@@ -74,7 +74,9 @@ struct OcpConfig {
 struct RobotConstants {
   double mass = 0.0;
   Matrix3 inertia = Matrix3::Identity();  ///< composite inertia about the CoM, base frame (kg·m²)
-  std::array<Vector3, kFeet> shoulders{};  ///< HAA joints relative to the CoM, base frame (m)
+  /// "Shoulders" relative to the CoM, base frame (m): above the foot of a vertical leg (x, y of the foot
+  /// at q = 0: (±0.1946, ±0.14695) from the base origin), at the HAA height.
+  std::array<Vector3, kFeet> shoulders{};
   Vector3 comInBase = Vector3::Zero();     ///< CoM in the base frame at the nominal posture (m)
   double gravity = 9.81;                   ///< |g| (m/s²)
 

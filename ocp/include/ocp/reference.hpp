@@ -53,10 +53,16 @@ void planReference(const Vector3& p0, double yaw0, const Twist2d& v, double heig
 /// base velocity and v* the reference, both horizontal in the MPC frame and turned with the reference
 /// heading, the offset from the shoulder clamped to ±heuristic_clamp per axis. Feet in stance at node 0
 /// keep `currentFeet`. Output footholds[k][i], k = 0..N: foot i's foothold while in stance at node k
-/// (for swing nodes: the next foothold, or the last one).
+/// (for swing nodes: the next foothold, or the last one). With `referenceAsMeasured` the reference
+/// velocity of each touchdown node stands in for the measured one (planning ahead, offline).
 void planFootholds(const OcpConfig& config, const RobotConstants& robot, const GaitSchedule& gait,
                    const std::vector<Vector12>& xref, const std::array<Vector3, kFeet>& currentFeet,
                    const Vector3& velocity, const Twist2d& vref, double height,
-                   std::vector<std::array<Vector3, kFeet>>& footholds);
+                   std::vector<std::array<Vector3, kFeet>>& footholds, bool referenceAsMeasured = false);
+
+/// The reference over a whole profile: x*_k at t_k = k Δt, k = 0..N, the twist of each node integrated
+/// along its arc from the CoM position p0 and heading yaw0.
+void planReference(const VelocityProfile& profile, const Vector3& p0, double yaw0, double height, double dt, int N,
+                   std::vector<Vector12>& xref);
 
 }  // namespace ocp

@@ -1,0 +1,48 @@
+// Plans a whole scenario once with the hard-constraint NLP and writes it as a trajectory file.
+//   solo12_offline_trajectory [--scenario forward|s-curve|stand] [--variant footsteps|nonlinear|linear]
+//                             [--out DIR]
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "ocp/offline.hpp"
+#include "robot/robot.hpp"
+
+int main(int argc, char** argv) {
+  std::string scenario = "forward", variant = "footsteps", out;
+  std::string command;
+  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if ((a == "--scenario" || a == "--variant" || a == "--out") && i + 1 < argc) {
+      (a == "--scenario" ? scenario : a == "--variant" ? variant : out) = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: %s [--scenario NAME] [--variant NAME] [--out DIR]\n(unknown argument '%s')\n", argv[0],
+                   a.c_str());
+      return 2;
+    }
+  }
+  if (out.empty()) out = "runs/offline-" + scenario + "-" + variant;
+  try {
+    using namespace ocp;
+    const robot::Model model = robot::solo12::loadModel();
+    const RobotConstants rc = RobotConstants::fromModel(model, robot::solo12::qInit());
+    const CentroidalFormulation f(OcpConfig{}, rc, parseVariant(variant));
+    const VelocityProfile profile = VelocityProfile::named(scenario);
+    const double height = robot::solo12::standingConfiguration(model, robot::solo12::qInit())[2] + rc.comInBase.z();
+    IpoptSettings settings;
+    settings.deadline = 0.0;
+    settings.options["max_iter"] = "500";
+    std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(),
+                static_cast<int>(profile.duration() / f.config().dt), variant.c_str());
+    const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, height);
+    std::printf("%s after %d iterations, %.2f s; friction and kinematic constraints held as hard constraints\n",
+                t.status.c_str(), t.iterations, t.seconds);
+    writeTrajectory(t, out, command);
+    std::printf("wrote %s/trajectory.csv and %s/metadata.json\n", out.c_str(), out.c_str());
+    return t.ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

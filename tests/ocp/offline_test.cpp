@@ -1,0 +1,51 @@
+#include "ocp/offline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "support/ocp_fixture.hpp"
+
+using namespace ocp;
+
+TEST(Offline, AWholeScenarioIsPlannedOnceWithHardConstraintsAndWrittenOut) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  // 4 s: standing up to 0.5 m/s and back
+  const VelocityProfile profile({{0.0, 0.0, 0.0, 0.0}, {1.5, 0.5, 0.0, 0.3}, {3.0, 0.0, 0.0, 0.0}});
+  IpoptSettings settings;
+  settings.deadline = 0.0;
+  const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, soloComHeight());
+  ASSERT_TRUE(t.ok) << t.status;
+  const int N = 200;
+  ASSERT_EQ(static_cast<int>(t.states.size()), N + 1);
+  // the hard constraints hold everywhere; the plan follows the reference
+  MpcSolution view;
+  view.states = t.states;
+  view.reference = t.reference;
+  view.forceTrajectory = t.forces;
+  view.footholds = t.footholds;
+  view.contacts = t.contacts;
+  EXPECT_LE(frictionViolation(f, view), 1e-6);
+  EXPECT_LE(kinematicViolation(f, view), 1e-6);
+  double worst = 0.0;
+  for (int k = 0; k <= N; ++k) worst = std::max(worst, std::abs(t.states[k][6] - t.reference[k][6]));
+  EXPECT_LT(worst, 0.1);
+  std::printf("offline, %d nodes: %s in %d iterations, %.3f s; worst vx tracking error %.3f m/s\n", N, t.status.c_str(),
+              t.iterations, t.seconds, worst);
+  // the files a person (or the closed loop) reads back
+  const std::string dir = ::testing::TempDir() + "/offline_plan";
+  writeTrajectory(t, dir, "offline_test");
+  std::ifstream csv(dir + "/trajectory.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t,contact_FL,contact_FR,contact_HL,contact_HR,x,y,z", 0), 0u);
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, N + 1);
+  std::ifstream json(dir + "/metadata.json");
+  const std::string meta((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  EXPECT_NE(meta.find("\"ok\": true"), std::string::npos);
+  EXPECT_NE(meta.find("\"nodes\": 200"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
