@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <memory>
 
 #include "ocp/ipopt_mpc.hpp"
 #include "ocp/offline.hpp"
@@ -23,12 +24,20 @@ struct Recording {
   std::vector<MpcInput> inputs;  // update k runs at gait phase k mod 24
 };
 
-// The forward scenario in closed loop with the given MPC; returns every MPC input.
-Recording record(Variant variant, int horizon) {
+// The forward scenario in closed loop with the DDP MPC (or the Ipopt one); returns every MPC input.
+Recording record(Variant variant, int horizon, bool ipopt = false) {
   OcpConfig config;
   config.horizon = horizon;
   const CentroidalFormulation f(config, constants(), variant);
-  DdpMpc mpc(f, DdpSettings{});
+  IpoptSettings is;
+  is.deadline = 0.0;
+  std::unique_ptr<CentroidalMpc> owner;
+  if (ipopt) {
+    owner = std::make_unique<IpoptMpc>(f, is);
+  } else {
+    owner = std::make_unique<DdpMpc>(f, DdpSettings{});
+  }
+  CentroidalMpc& mpc = *owner;
   GaitSchedule gait(GaitType::Trot);
   const VelocityProfile profile = VelocityProfile::named("forward");
   const RobotConstants& rc = constants();
@@ -135,7 +144,7 @@ BENCHMARK(BM_DdpIteration)
 void BM_IpoptMpcUpdate(benchmark::State& st) {
   const Variant variant = static_cast<Variant>(st.range(0));
   const bool warm = st.range(1) == 1;
-  const Recording rec = record(variant, 24);
+  const Recording rec = record(variant, 24, true);  // the Ipopt MPC's own closed loop
   const CentroidalFormulation f(OcpConfig{}, constants(), variant);
   IpoptSettings settings;
   settings.deadline = 0.0;

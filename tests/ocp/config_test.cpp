@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "ocp/ddp.hpp"
+#include "ocp/ipopt_mpc.hpp"
 
 using robot::config::load;
 using robot::config::toYaml;
@@ -11,6 +12,7 @@ TEST(OcpConfig, TheShippedFilesEqualTheDefaults) {
   const std::string dir = SOLO_OCP_CONFIGS_DIR;
   EXPECT_EQ(toYaml(load<ocp::OcpConfig>(dir + "/default.yaml")), toYaml(ocp::OcpConfig{}));
   EXPECT_EQ(toYaml(load<ocp::DdpSettings>(dir + "/ddp.yaml")), toYaml(ocp::DdpSettings{}));
+  EXPECT_EQ(toYaml(load<ocp::IpoptSettings>(dir + "/ipopt.yaml")), toYaml(ocp::IpoptSettings{}));
 }
 
 TEST(OcpConfig, BadValuesAreNamed) {

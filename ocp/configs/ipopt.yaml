@@ -1,0 +1,20 @@
+# The Ipopt MPC (ocp::IpoptSettings). Options keep Ipopt's own names; one Ipopt rejects is an error.
+deadline: 0.015          # s of wall time per update (the MPC period is 0.02 s); 0: none
+warm_start: true         # start from the previous solution shifted one node, primal and dual
+options:
+  tol: 1e-6
+  max_iter: 100
+  mu_strategy: monotone
+  hessian_approximation: exact   # limited-memory does not converge on this problem
+  linear_solver: mumps           # the only one Debian's 3.11.9 has
+  mumps_mem_percent: 10
+  print_level: 0
+  sb: yes
+warm_options:            # added for warm-started solves
+  warm_start_init_point: yes
+  mu_init: 1e-6
+  warm_start_bound_push: 1e-9
+  warm_start_bound_frac: 1e-9
+  warm_start_slack_bound_push: 1e-9
+  warm_start_slack_bound_frac: 1e-9
+  warm_start_mult_bound_push: 1e-9
