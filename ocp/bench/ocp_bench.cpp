@@ -9,7 +9,7 @@
 #include "ocp/offline.hpp"
 #include "ocp/mpc.hpp"
 #include "robot/robot.hpp"
-#include "sim/centroidal_plant.hpp"
+#include "support/centroidal_loop.hpp"
 
 namespace {
 
@@ -38,40 +38,15 @@ Recording record(Variant variant, int horizon, bool ipopt = false) {
     owner = std::make_unique<DdpMpc>(f, DdpSettings{});
   }
   CentroidalMpc& mpc = *owner;
-  GaitSchedule gait(GaitType::Trot);
   const VelocityProfile profile = VelocityProfile::named("forward");
-  const RobotConstants& rc = constants();
-  sim::CentroidalPlant plant(rc.mass, rc.inertia, Vector3(0, 0, -rc.gravity));
-  const double h = 0.2176 + 0.0155 + rc.comInBase.z();
-  sim::CentroidalPlant::State s0;
-  s0.p = Vector3(0, 0, h);
-  plant.reset(s0);
-  FootVectors feet = zeroFeet();
-  for (int i = 0; i < kFeet; ++i) feet[i] = Vector3(rc.shoulders[i].x(), rc.shoulders[i].y(), config.footholdHeight);
   Recording rec;
-  Contacts before = gait.at(0);
-  std::vector<FootVectors> lastFootholds;
-  for (int k = 0; k * config.dt < profile.duration(); ++k) {
-    const auto& s = plant.state();
-    const Contacts now = gait.at(0);
-    for (int i = 0; i < kFeet; ++i) {
-      if (now[i] && !before[i] && !lastFootholds.empty()) feet[i] = lastFootholds[1][i];
-    }
-    before = now;
-    MpcInput in;
-    in.x0 << s.p, robot::rpyFromRotation(s.R), s.v, s.w;
-    in.feet = feet;
-    in.velocity = Vector3(s.v.x(), s.v.y(), 0.0);
-    in.reference = profile.at(k * config.dt);
-    in.height = h;
-    rec.inputs.push_back(in);
-    const MpcSolution& sol = mpc.update(in, gait);
-    lastFootholds = sol.footholds;
-    sim::CentroidalPlant::Forces forces{}, points{};
-    for (int i = 0; i < kFeet; ++i) forces[i] = sol.forces[i], points[i] = feet[i];
-    plant.step(config.dt, forces, points);
-    gait.roll();
-  }
+  testing_support::runOnCentroidalPlant(
+      mpc, f, constants(), 0.2176 + 0.0155 + constants().comInBase.z(),
+      static_cast<int>(std::lround(profile.duration() / config.dt)), [&](int k) { return profile.at(k * config.dt); },
+      [&](const testing_support::LoopStep& step) {
+        rec.inputs.push_back(step.input);
+        return true;
+      });
   return rec;
 }
 

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/centroidal_plant.hpp"
+#include "support/centroidal_loop.hpp"
 #include "support/ocp_fixture.hpp"
 
 using namespace ocp;
@@ -21,60 +21,35 @@ struct ClosedLoopStats {
 };
 
 ClosedLoopStats runForwardScenario(Variant variant) {
-  const RobotConstants& rc = soloConstants();
-  const CentroidalFormulation f(OcpConfig{}, rc, variant);
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), variant);
   DdpMpc mpc(f, DdpSettings{});
-  GaitSchedule gait(GaitType::Trot);
   const VelocityProfile profile = VelocityProfile::named("forward");
-  sim::CentroidalPlant plant(rc.mass, rc.inertia, Vector3(0, 0, -rc.gravity));
   const double h = soloComHeight(), dt = f.config().dt;
-  sim::CentroidalPlant::State state;
-  state.p = Vector3(0, 0, h);
-  plant.reset(state);
-  FootVectors feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
-  MpcSolution previous;
-  Contacts before = gait.at(0);
   ClosedLoopStats stats;
   double holdSq = 0.0, predSq = 0.0;
   int hold = 0;
-  for (int k = 0; k * dt < profile.duration(); ++k) {
-    const double t = k * dt;
-    const auto& s = plant.state();
-    // feet that touched down since the last update stand where the MPC planned them
-    const Contacts now = gait.at(0);
-    for (int i = 0; i < kFeet; ++i) {
-      if (now[i] && !before[i] && !previous.footholds.empty()) feet[i] = previous.footholds[1][i];
-    }
-    before = now;
-    MpcInput in;
-    in.x0 << s.p, robot::rpyFromRotation(s.R), s.v, s.w;
-    in.feet = feet;
-    in.velocity = Vector3(s.v.x(), s.v.y(), 0.0);
-    in.reference = profile.at(t);
-    in.height = h;
-    const MpcSolution& sol = mpc.update(in, gait);
-    stats.failures += !sol.ok;
-    stats.maxIterations = std::max<double>(stats.maxIterations, sol.iterations);
-    sim::CentroidalPlant::Forces forces{}, points{};
-    for (int i = 0; i < kFeet; ++i) forces[i] = sol.forces[i], points[i] = feet[i];
-    plant.step(dt, forces, points);
-    const auto& n = plant.state();
-    Vector12 actual;
-    actual << n.p, robot::rpyFromRotation(n.R), n.v, n.w;
-    predSq += (actual - sol.states[1]).squaredNorm();
-    const Vector3 rpy = robot::rpyFromRotation(n.R);
-    stats.maxTilt = std::max({stats.maxTilt, std::abs(rpy.x()), std::abs(rpy.y())});
-    stats.heightError = std::max(stats.heightError, std::abs(n.p.z() - h));
-    if (t >= 4.0 && t < 6.0) {
-      const double vForward = std::cos(rpy.z()) * n.v.x() + std::sin(rpy.z()) * n.v.y();
-      holdSq += std::pow(vForward - profile.at(t + dt).vx, 2);
-      ++hold;
-    }
-    previous = sol;
-    gait.roll();
-    ++stats.updates;
-    if (!n.p.allFinite() || stats.heightError > 0.2) break;  // diverged: stop, the assertions report it
-  }
+  testing_support::runOnCentroidalPlant(
+      mpc, f, soloConstants(), h, static_cast<int>(std::lround(profile.duration() / dt)),
+      [&](int k) { return profile.at(k * dt); },
+      [&](const testing_support::LoopStep& step) {
+        const auto& n = step.after;
+        const Vector3 rpy = robot::rpyFromRotation(n.R);
+        Vector12 actual;
+        actual << n.p, rpy, n.v, n.w;
+        predSq += (actual - step.solution.states[1]).squaredNorm();
+        stats.failures += !step.solution.ok;
+        stats.maxIterations = std::max<double>(stats.maxIterations, step.solution.iterations);
+        stats.maxTilt = std::max({stats.maxTilt, std::abs(rpy.x()), std::abs(rpy.y())});
+        stats.heightError = std::max(stats.heightError, std::abs(n.p.z() - h));
+        const double t = step.k * dt;
+        if (t >= 4.0 && t < 6.0) {
+          const double vForward = std::cos(rpy.z()) * n.v.x() + std::sin(rpy.z()) * n.v.y();
+          holdSq += std::pow(vForward - profile.at(t + dt).vx, 2);
+          ++hold;
+        }
+        ++stats.updates;
+        return n.p.allFinite() && stats.heightError < 0.2;  // diverged: stop, the assertions report it
+      });
   stats.holdRms = std::sqrt(holdSq / std::max(hold, 1));
   stats.predictionRms = std::sqrt(predSq / std::max(stats.updates, 1));
   return stats;

@@ -71,9 +71,7 @@ TEST_F(DynamicsTest, PowerBalanceAlongTheForwardDynamics) {
     };
     // Richardson extrapolation of two central differences: error O(h⁴), the accelerations of the light
     // legs under random torques being large.
-    const double h = 1e-4;
-    const double d1 = (kinetic(h) - kinetic(-h)) / (2 * h), d2 = (kinetic(h / 2) - kinetic(-h / 2)) / h;
-    const double dTdt = (4.0 * d2 - d1) / 3.0;
+    const double dTdt = testing_support::richardsonDerivative(kinetic, 1e-4);
     const double power = v.dot(tau - g);
     EXPECT_NEAR(dTdt, power, 1e-7 * (1.0 + std::abs(power))) << "seed " << seed;
   }
@@ -95,9 +93,7 @@ TEST_F(DynamicsTest, BaseWrenchIsTheRateOfChangeOfTheTotalMomentum) {
       const Vector6 hBase = crba(model(), data, qt).topRows<6>() * (v + t * a);
       return basePlacement(qt).act(Force(hBase)).toVector();
     };
-    const double h = 1e-4;
-    const Vector6 d1 = (momentum(h) - momentum(-h)) / (2 * h), d2 = (momentum(h / 2) - momentum(-h / 2)) / h;
-    const Vector6 rate = (4.0 * d2 - d1) / 3.0;
+    const Vector6 rate = testing_support::richardsonDerivative(momentum, 1e-4);
     EXPECT_TRUE(rate.isApprox((baseWrench + gravity).toVector(), 1e-7)) << rate.transpose() << "\n"
                                                                         << (baseWrench + gravity).toVector().transpose();
   }

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace testing_support {
 
@@ -28,6 +29,15 @@ Eigen::MatrixXd centralJacobianOf(F f, const Eigen::VectorXd& x, double h = cent
         return Eigen::VectorXd(f(xp));
       },
       static_cast<int>(x.size()), h);
+}
+
+/// d/dt of f at 0 by Richardson extrapolation of two central differences (steps h and h/2): O(h⁴).
+template <class F>
+auto richardsonDerivative(F f, double h) {
+  using T = std::decay_t<decltype(f(h))>;
+  const T d1 = (f(h) - f(-h)) / (2.0 * h);
+  const T d2 = (f(h / 2) - f(-h / 2)) / h;
+  return T((4.0 * d2 - d1) / 3.0);
 }
 
 }  // namespace testing_support
