@@ -36,8 +36,8 @@ int main(int argc, char** argv) {
     std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(),
                 static_cast<int>(profile.duration() / f.config().dt), variant.c_str());
     const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, height);
-    std::printf("%s after %d iterations, %.2f s; friction and kinematic constraints held as hard constraints\n",
-                t.status.c_str(), t.iterations, t.seconds);
+    std::printf("%s after %d iterations, %.2f s%s\n", t.status.c_str(), t.iterations, t.seconds,
+                t.ok ? "; the friction and kinematic constraints hold as hard constraints" : " (no valid plan)");
     writeTrajectory(t, out, command);
     std::printf("wrote %s/trajectory.csv and %s/metadata.json\n", out.c_str(), out.c_str());
     return t.ok ? 0 : 1;
