@@ -50,6 +50,29 @@ Recording record(Variant variant, int horizon, bool ipopt = false) {
   return rec;
 }
 
+// Per-update statistics of replaying a recording through an MPC, one benchmark iteration per replay.
+struct ReplayStats {
+  std::vector<double> seconds;
+  double iterations = 0.0;
+  int updates = 0, failures = 0;
+};
+
+// Replays `count` recorded updates (all by default); the first update of a warm-started run is cold and
+// is left out of the times when `skipFirst`.
+void replay(CentroidalMpc& mpc, const Recording& rec, ReplayStats& stats, int count = -1, bool skipFirst = false) {
+  GaitSchedule gait(GaitType::Trot);
+  mpc.reset();
+  const int n = count < 0 ? static_cast<int>(rec.inputs.size()) : count;
+  for (int k = 0; k < n; ++k) {
+    const MpcSolution& s = mpc.update(rec.inputs[k], gait);
+    if (k > 0 || !skipFirst) stats.seconds.push_back(s.solveSeconds);
+    stats.iterations += s.iterations;
+    stats.failures += !s.ok;
+    ++stats.updates;
+    gait.roll();
+  }
+}
+
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))];
@@ -62,25 +85,12 @@ void BM_DdpMpcUpdate(benchmark::State& st) {
   const Recording rec = record(variant, 24);
   const CentroidalFormulation f(OcpConfig{}, constants(), variant);
   DdpMpc mpc(f, DdpSettings{});
-  std::vector<double> times;
-  double iterations = 0.0;
-  int updates = 0, failures = 0;
-  for (auto _ : st) {
-    GaitSchedule gait(GaitType::Trot);
-    mpc.reset();
-    for (const MpcInput& in : rec.inputs) {
-      const MpcSolution& s = mpc.update(in, gait);
-      times.push_back(s.solveSeconds * 1e6);
-      iterations += s.iterations;
-      failures += !s.ok;
-      ++updates;
-      gait.roll();
-    }
-  }
-  st.counters["median_us"] = percentile(times, 0.5);
-  st.counters["p95_us"] = percentile(times, 0.95);
-  st.counters["iterations"] = iterations / updates;
-  if (failures) st.SkipWithError("an MPC update failed");
+  ReplayStats r;
+  for (auto _ : st) replay(mpc, rec, r);
+  st.counters["median_us"] = 1e6 * percentile(r.seconds, 0.5);
+  st.counters["p95_us"] = 1e6 * percentile(r.seconds, 0.95);
+  st.counters["iterations"] = r.iterations / r.updates;
+  if (r.failures) st.SkipWithError("an MPC update failed");
   st.SetLabel(variantName(variant));
 }
 BENCHMARK(BM_DdpMpcUpdate)->Arg(0)->Arg(1)->Arg(2)->ArgName("variant")->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -125,26 +135,12 @@ void BM_IpoptMpcUpdate(benchmark::State& st) {
   settings.deadline = 0.0;
   settings.warmStart = warm;
   IpoptMpc mpc(f, settings);
-  std::vector<double> times;
-  double iterations = 0.0;
-  int updates = 0, failures = 0;
-  const int count = warm ? static_cast<int>(rec.inputs.size()) : 100;  // cold solves: the first 2 s
-  for (auto _ : st) {
-    GaitSchedule gait(GaitType::Trot);
-    mpc.reset();
-    for (int k = 0; k < count; ++k) {
-      const MpcSolution& s = mpc.update(rec.inputs[k], gait);
-      if (k > 0 || !warm) times.push_back(s.solveSeconds * 1e3);  // the first update of a run is cold
-      iterations += s.iterations;
-      failures += !s.ok;
-      ++updates;
-      gait.roll();
-    }
-  }
-  st.counters["median_ms"] = percentile(times, 0.5);
-  st.counters["p99_ms"] = percentile(times, 0.99);
-  st.counters["iterations"] = iterations / updates;
-  st.counters["failures"] = failures;
+  ReplayStats r;
+  for (auto _ : st) replay(mpc, rec, r, warm ? -1 : 100, warm);  // cold solves: the first 2 s
+  st.counters["median_ms"] = 1e3 * percentile(r.seconds, 0.5);
+  st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
+  st.counters["iterations"] = r.iterations / r.updates;
+  st.counters["failures"] = r.failures;
   st.SetLabel(variantName(variant) + (warm ? " warm" : " cold"));
 }
 BENCHMARK(BM_IpoptMpcUpdate)
