@@ -1,0 +1,46 @@
+// The WBC's pieces at their real sizes (one core).
+#include <benchmark/benchmark.h>
+
+#include "wbc/qp.hpp"
+#include "wbc/swing.hpp"
+
+namespace {
+
+using namespace wbc;
+
+// The paper's QP size: δq̈ (6) and δf (12), the 6 underactuated dynamics rows, and the friction pyramid
+// and f_z bounds of two stance feet with the swing feet's forces pinned (6 more equalities): a random
+// instance of that shape, with a known feasible point.
+void BM_QpWbcSize(benchmark::State& st) {
+  std::srand(3);
+  const int n = 18, me = static_cast<int>(st.range(0)), mi = static_cast<int>(st.range(1));
+  const Eigen::MatrixXd L = Eigen::MatrixXd::Random(n, n);
+  const QpMatrix G = L * L.transpose() + Eigen::MatrixXd::Identity(n, n);
+  const QpVector g = QpVector::Random(n) * 3.0, feasible = QpVector::Random(n);
+  const QpConstraints E = QpConstraints::Random(n, me), C = QpConstraints::Random(n, mi);
+  const QpBounds e = E.transpose() * feasible;
+  const QpBounds c = C.transpose() * feasible - QpBounds::Constant(mi, 0.2);
+  QpSolver s;
+  for (auto _ : st) {
+    if (s.solve(G, g, E, e, C, c) != QpStatus::Optimal) st.SkipWithError("not optimal");
+    benchmark::DoNotOptimize(s.x().data());
+  }
+  st.counters["iterations"] = s.iterations();
+}
+BENCHMARK(BM_QpWbcSize)->Args({12, 12})->Args({6, 24})->ArgNames({"eq", "ineq"});
+
+void BM_SwingUpdate(benchmark::State& st) {
+  SwingTrajectory s;
+  s.start(Eigen::Vector3d::Zero(), 0.24);
+  int k = 0;
+  for (auto _ : st) {
+    s.update((k % 240) * 0.001, Eigen::Vector2d(0.05, 0.01));
+    benchmark::DoNotOptimize(s.position().data());
+    if (++k % 240 == 0) s.start(Eigen::Vector3d::Zero(), 0.24);
+  }
+}
+BENCHMARK(BM_SwingUpdate);
+
+}  // namespace
+
+BENCHMARK_MAIN();
