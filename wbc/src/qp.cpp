@@ -17,29 +17,33 @@ const char* toString(QpStatus s) {
 
 void QpSolver::step(const QpVector& n, QpVector& z, QpBounds& r) {
   const int q = static_cast<int>(N_.cols());
-  const QpVector Gn = Ginv_ * n;
+  Gn_.noalias() = Ginv_ * n;
   if (q == 0) {
-    z = Gn;
+    z = Gn_;
     r.resize(0);
     return;
   }
   // r = (Nᵀ G⁻¹ N)⁻¹ Nᵀ G⁻¹ n,  z = G⁻¹ (n − N r)
-  const QpConstraints GN = Ginv_ * N_;
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxQpConstraints, kMaxQpConstraints> M =
-      N_.transpose() * GN;
-  r = M.ldlt().solve(N_.transpose() * Gn);
-  z = Gn - GN * r;
+  r.noalias() = GN_.transpose() * n;
+  r = M_.ldlt().solve(r);
+  z = Gn_;
+  z.noalias() -= GN_ * r;
 }
 
 void QpSolver::drop(int k) {
   const int q = static_cast<int>(N_.cols());
   for (int j = k; j + 1 < q; ++j) {
     N_.col(j) = N_.col(j + 1);
+    GN_.col(j) = GN_.col(j + 1);
+    M_.col(j) = M_.col(j + 1);
     u_[j] = u_[j + 1];
     active_[j] = active_[j + 1];
     sign_[j] = sign_[j + 1];
   }
+  for (int j = k; j + 1 < q; ++j) M_.row(j) = M_.row(j + 1);
   N_.conservativeResize(Eigen::NoChange, q - 1);
+  GN_.conservativeResize(Eigen::NoChange, q - 1);
+  M_.conservativeResize(q - 1, q - 1);
   u_.conservativeResize(q - 1);
   active_.conservativeResize(q - 1);
   sign_.conservativeResize(q - 1);
@@ -57,6 +61,8 @@ QpStatus QpSolver::solve(const QpMatrix& G, const QpVector& g, const QpConstrain
   lltG_.solveInPlace(Ginv_);
   x_ = -(Ginv_ * g);
   N_.resize(n, 0);
+  GN_.resize(n, 0);
+  M_.resize(0, 0);
   u_.resize(0);
   active_.resize(0);
   sign_.resize(0);
@@ -98,6 +104,11 @@ QpStatus QpSolver::solve(const QpMatrix& G, const QpVector& g, const QpConstrain
         const int q = static_cast<int>(N_.cols());
         N_.conservativeResize(Eigen::NoChange, q + 1);
         N_.col(q) = normal;
+        GN_.conservativeResize(Eigen::NoChange, q + 1);
+        GN_.col(q) = Gn_;  // G⁻¹ normal, from the last step
+        M_.conservativeResize(q + 1, q + 1);
+        M_.col(q).head(q + 1) = N_.transpose() * Gn_;
+        M_.row(q).head(q) = M_.col(q).head(q).transpose();
         u_.conservativeResize(q + 1);
         u_[q] = up;
         active_.conservativeResize(q + 1);

@@ -41,6 +41,9 @@ class QpSolver {
   Eigen::LLT<QpMatrix> lltG_;
   QpMatrix Ginv_;
   QpConstraints N_;            // active normals
+  QpConstraints GN_;           // G⁻¹ N, kept with N
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxQpConstraints, kMaxQpConstraints> M_;  // Nᵀ G⁻¹ N
+  QpVector Gn_;                // G⁻¹ n of the constraint being added
   QpBounds u_;                 // their multipliers
   Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxQpConstraints, 1> active_;  // constraint ids (≥ 0 eq, < 0: −1 − ineq)
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxQpConstraints, 1> sign_;  // −1 for a flipped equality
