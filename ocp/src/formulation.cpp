@@ -106,7 +106,6 @@ void CentroidalFormulation::dynamicsDerivatives(const NodeSpec& node, const Eige
                                                 const Eigen::Ref<const ControlVector>& u, Eigen::Ref<MatrixXX> Fx,
                                                 Eigen::Ref<MatrixXU> Fu) const {
   const double dt = config_.dt, dt2 = dt * dt;
-  const int n = nx();
   Fx.setIdentity();
   Fx.block<3, 3>(0, 6).diagonal().setConstant(dt);
   Fx.block<3, 3>(3, 9).diagonal().setConstant(dt);
@@ -134,7 +133,6 @@ void CentroidalFormulation::dynamicsDerivatives(const NodeSpec& node, const Eige
     Fx.block<3, 3>(3, 0) += dt2 * Iinv * dTorqueDp;
     Fx.block<3, 3>(9, 0) += dt * Iinv * dTorqueDp;
   }
-  (void)n;
 }
 
 void CentroidalFormulation::dynamicsHessian(const NodeSpec& node, const Eigen::Ref<const Vector12>& lambda,

@@ -62,7 +62,7 @@ struct IpoptMpc::Impl {
 
   // The starting point: the previous solution shifted by one node (node k ← node k + 1), by role;
   // where there is none, the reference, m g / n_c, zero multipliers.
-  void startingPoint(const MpcInput& input) {
+  void startingPoint() {
     CentroidalNlp& p = *nlp;
     const double weight = f.robot().mass * f.robot().gravity;
     const bool warm = settings.warmStart && prev.valid;
@@ -110,7 +110,6 @@ struct IpoptMpc::Impl {
         }
       }
     }
-    (void)input;
   }
 
   void store() {
@@ -172,7 +171,7 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
   planHorizon(formulation_, input, gait, m.horizon);
   m.nlp->setup(input.x0, m.horizon, input.feet);
   const bool warm = m.settings.warmStart && m.prev.valid;
-  m.startingPoint(input);
+  m.startingPoint();
   const Ipopt::ApplicationReturnStatus status = m.solve(warm);
   const CentroidalNlp& p = *m.nlp;
   MpcSolution& s = m.solution;
@@ -204,7 +203,7 @@ std::string IpoptMpc::checkDerivatives(const MpcInput& input, const GaitSchedule
   planHorizon(formulation_, input, gait, m.horizon);
   m.nlp->setup(input.x0, m.horizon, input.feet);
   m.prev.valid = false;
-  m.startingPoint(input);
+  m.startingPoint();
   for (double& v : m.nlp->x) v += 1e-2;  // away from the reference, where some terms vanish
   const std::string path = "/tmp/solo12_ipopt_derivative_check_" + std::to_string(::getpid()) + ".txt";
   {

@@ -78,7 +78,7 @@ void DdpMpc::build(const MpcInput& input, const GaitSchedule& gait) {
   solver_.setProblem(x0_, sequence_, terminal_);
 }
 
-void DdpMpc::guess(const MpcInput&) {
+void DdpMpc::guess() {
   std::vector<StateVector>& xs = solver_.xs();
   std::vector<ControlVector>& us = solver_.us();
   const double m = f_.robot().mass, g = f_.robot().gravity;
@@ -130,7 +130,7 @@ void DdpMpc::store() {
 const MpcSolution& DdpMpc::update(const MpcInput& input, const GaitSchedule& gait) {
   const auto start = std::chrono::steady_clock::now();
   build(input, gait);
-  guess(input);
+  guess();
   result_ = solver_.solve(settings_);
   store();
   solution_.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

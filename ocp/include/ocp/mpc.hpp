@@ -65,7 +65,7 @@ class DdpMpc final : public CentroidalMpc {
 
  private:
   void build(const MpcInput& input, const GaitSchedule& gait);
-  void guess(const MpcInput& input);
+  void guess();
   void store();
 
   const CentroidalFormulation& f_;
