@@ -164,8 +164,8 @@ void BM_OfflinePlan(benchmark::State& st) {
   bool ok = true;
   for (auto _ : st) {
     const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, h);
-    iterations = t.iterations;
-    ok = ok && t.ok;
+    iterations = t.plan.iterations;
+    ok = ok && t.plan.ok;
   }
   st.counters["iterations"] = iterations;
   st.counters["us_per_node"] = benchmark::Counter(N, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);

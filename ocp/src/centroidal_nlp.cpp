@@ -183,6 +183,46 @@ void CentroidalNlp::probeSparsity() {
   nnzHess_ = static_cast<int>(hessRow_.size());
 }
 
+void CentroidalNlp::coldStart(const Horizon& h) {
+  const double weight = f_.robot().mass * f_.robot().gravity;
+  std::fill(zL.begin(), zL.end(), 0.0);
+  std::fill(zU.begin(), zU.end(), 0.0);
+  std::fill(lambda.begin(), lambda.end(), 0.0);
+  const int N = nodes();
+  for (int k = 0; k <= N; ++k) {
+    const Node& nd = nodes_[k];
+    if (nd.x >= 0) std::copy(h.xref[k].data(), h.xref[k].data() + 12, x.begin() + nd.x);
+    for (int i = 0; i < kFeet; ++i) {
+      if (nd.rNew[i] < 0) continue;
+      x[nd.rNew[i]] = h.footholds[k][i].x();
+      x[nd.rNew[i] + 1] = h.footholds[k][i].y();
+    }
+    const int nc = stanceCount(nd.spec.contacts);
+    for (int j = 0; k < N && j < nc; ++j) {
+      const int v = nd.u + 3 * j;
+      x[v] = x[v + 1] = 0.0;
+      x[v + 2] = weight / nc;
+      zL[v + 2] = zU[v + 2] = 1e-3;
+    }
+  }
+}
+
+void CentroidalNlp::readSolution(const Horizon& h, MpcSolution& s) const {
+  const int N = nodes();
+  s.reference = h.xref;
+  s.states.resize(N + 1);
+  s.footholds.resize(N + 1);
+  s.contacts.resize(N + 1);
+  s.forceTrajectory.resize(N);
+  for (int k = 0; k <= N; ++k) {
+    s.states[k] = stateAt(x.data(), k);
+    s.contacts[k] = nodes_[k].spec.contacts;
+    for (int i = 0; i < kFeet; ++i) s.footholds[k][i] = footholdAt(x.data(), k, i);
+    for (int i = 0; k < N && i < kFeet; ++i) s.forceTrajectory[k][i] = forceAt(x.data(), k, i);
+  }
+  s.forces = s.forceTrajectory[0];
+}
+
 Vector12 CentroidalNlp::stateAt(const double* z, int k) const {
   return nodes_[k].x >= 0 ? Vector12(Eigen::Map<const Vector12>(z + nodes_[k].x)) : x0_;
 }

@@ -40,6 +40,12 @@ class CentroidalNlp final : public Ipopt::TNLP {
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   bool deadlineHit = false;
 
+  /// The cold starting point: the reference states, m g / n_c on every stance foot, the heuristic
+  /// footholds, small bound multipliers on f_z, zero constraint multipliers.
+  void coldStart(const Horizon& horizon);
+  /// The primal solution in `x` as a plan: states, footholds, contacts, forces and the reference.
+  void readSolution(const Horizon& horizon, MpcSolution& s) const;
+
   /// The centroidal state x_k (x_0 is the fixed estimate), the force of foot i at node k, the foothold of
   /// foot i at node k, read from a primal vector.
   Vector12 stateAt(const double* z, int k) const;

@@ -62,49 +62,38 @@ struct IpoptMpc::Impl {
 
   // The starting point: the previous solution shifted by one node (node k ← node k + 1), by role;
   // where there is none, the reference, m g / n_c, zero multipliers.
+  // The cold start, then wherever the previous horizon has the same role one node later (node k ← k + 1),
+  // its primal and dual values: the shifted warm start.
   void startingPoint() {
     CentroidalNlp& p = *nlp;
-    const double weight = f.robot().mass * f.robot().gravity;
-    const bool warm = settings.warmStart && prev.valid;
-    p.initialiseDuals = warm;
-    std::fill(p.zL.begin(), p.zL.end(), 0.0);
-    std::fill(p.zU.begin(), p.zU.end(), 0.0);
-    std::fill(p.lambda.begin(), p.lambda.end(), 0.0);
+    p.coldStart(horizon);
+    p.initialiseDuals = settings.warmStart && prev.valid;
+    if (!p.initialiseDuals) return;
     for (int k = 0; k <= N; ++k) {
       const int from = std::min(k + 1, N);  // the node of the previous horizon at the same time
       const NodeSpec& node = horizon.nodes[k];
-      if (p.varX(k) >= 0) {
-        const Vector12 x = warm ? prev.x[from] : horizon.xref[k];
-        for (int j = 0; j < 12; ++j) p.x[p.varX(k) + j] = x[j];
-      }
+      if (p.varX(k) >= 0) std::copy(prev.x[from].data(), prev.x[from].data() + 12, p.x.begin() + p.varX(k));
       for (int i = 0; i < kFeet; ++i) {
-        if (p.varFoothold(k, i) >= 0) {
-          const bool same = warm && k + 1 <= N && prev.touchdown[k + 1][i];
-          const Vector3 r = same ? prev.r[k + 1][i] : horizon.footholds[k][i];
-          p.x[p.varFoothold(k, i)] = r.x();
-          p.x[p.varFoothold(k, i) + 1] = r.y();
+        if (p.varFoothold(k, i) >= 0 && k + 1 <= N && prev.touchdown[k + 1][i]) {
+          p.x[p.varFoothold(k, i)] = prev.r[k + 1][i].x();
+          p.x[p.varFoothold(k, i) + 1] = prev.r[k + 1][i].y();
         }
       }
-      if (k < N) {
-        const int nc = stanceCount(node.contacts);
-        const bool sameNode = warm && k + 1 < N && prev.contacts[k + 1] == node.contacts;
-        for (int i = 0, j = 0; i < kFeet; ++i) {
-          if (!node.contacts[i]) continue;
-          const int v = p.varU(k) + 3 * j;
-          const Vector3 u = sameNode ? prev.u[k + 1][i] : Vector3(0.0, 0.0, weight / nc);
-          for (int c = 0; c < 3; ++c) p.x[v + c] = u[c];
-          p.zL[v + 2] = sameNode ? prev.zL[k + 1][i] : 1e-3;
-          p.zU[v + 2] = sameNode ? prev.zU[k + 1][i] : 1e-3;
-          if (sameNode) {
+      if (k < N && k + 1 < N) {
+        for (int j = 0; j < 12; ++j) p.lambda[p.rowDynamics(k) + j] = prev.lamDyn[k + 1][j];
+        if (prev.contacts[k + 1] == node.contacts) {
+          for (int i = 0, j = 0; i < kFeet; ++i) {
+            if (!node.contacts[i]) continue;
+            const int v = p.varU(k) + 3 * j;
+            for (int c = 0; c < 3; ++c) p.x[v + c] = prev.u[k + 1][i][c];
+            p.zL[v + 2] = prev.zL[k + 1][i];
+            p.zU[v + 2] = prev.zU[k + 1][i];
             for (int r = 0; r < 4; ++r) p.lambda[p.rowFriction(k) + 4 * j + r] = prev.lamFric[k + 1][i][r];
+            ++j;
           }
-          ++j;
-        }
-        if (warm && k + 1 < N) {
-          for (int j = 0; j < 12; ++j) p.lambda[p.rowDynamics(k) + j] = prev.lamDyn[k + 1][j];
         }
       }
-      if (p.rowKinematic(k) >= 0 && warm && k + 1 <= N && prev.contacts[k + 1] == node.contacts) {
+      if (p.rowKinematic(k) >= 0 && k + 1 <= N && prev.contacts[k + 1] == node.contacts) {
         for (int i = 0, j = 0; i < kFeet; ++i) {
           if (node.contacts[i]) p.lambda[p.rowKinematic(k) + j++] = prev.lamKin[k + 1][i];
         }
@@ -179,15 +168,7 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
   s.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   s.iterations = p.iterations;
   s.cost = p.objective;
-  s.reference = m.horizon.xref;
-  for (int k = 0; k <= m.N; ++k) {
-    s.states[k] = p.stateAt(p.x.data(), k);
-    for (int i = 0; i < kFeet; ++i) s.footholds[k][i] = p.footholdAt(p.x.data(), k, i);
-    s.contacts[k] = m.horizon.nodes[k].contacts;
-    if (k == m.N) break;
-    for (int i = 0; i < kFeet; ++i) s.forceTrajectory[k][i] = p.forceAt(p.x.data(), k, i);
-  }
-  s.forces = s.forceTrajectory[0];
+  p.readSolution(m.horizon, s);
   if (s.ok) {
     m.store();
     m.prev.valid = true;
@@ -230,35 +211,6 @@ std::string IpoptMpc::checkDerivatives(const MpcInput& input, const GaitSchedule
   text << in.rdbuf();
   std::remove(path.c_str());
   return text.str();
-}
-
-double frictionViolation(const CentroidalFormulation& f, const MpcSolution& s) {
-  double worst = 0.0;
-  for (std::size_t k = 0; k < s.forceTrajectory.size(); ++k) {
-    for (int i = 0; i < kFeet; ++i) {
-      if (!s.contacts[k][i]) continue;
-      const auto g = f.frictionMatrix() * s.forceTrajectory[k][i] - f.frictionBound();
-      worst = std::max(worst, g.maxCoeff());
-    }
-  }
-  return worst;
-}
-
-double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s) {
-  double worst = 0.0;
-  for (std::size_t k = 1; k < s.states.size(); ++k) {
-    const Contacts& c = s.contacts[k];
-    StateVector x(f.nx());
-    x.head<12>() = s.states[k];
-    NodeSpec node = f.makeNode(c, s.footholds[k], s.reference[k]);
-    if (f.nx() == 20) {
-      for (int i = 0; i < kFeet; ++i) x.segment<2>(12 + 2 * i) = s.footholds[k][i].head<2>();
-    }
-    for (int i = 0; i < kFeet; ++i) {
-      if (c[i]) worst = std::max(worst, f.kinematic(node, i, x, 1.0, nullptr, nullptr));
-    }
-  }
-  return worst;
 }
 
 }  // namespace ocp

@@ -9,6 +9,11 @@ void planHorizon(const CentroidalFormulation& f, const MpcInput& input, const Ga
   const int N = c.horizon;
   planReference(input.x0.head<3>(), input.x0[5], input.reference, input.height, c.dt, N, h.xref);
   planFootholds(c, f.robot(), gait, h.xref, input.feet, input.velocity, input.reference, input.height, h.footholds);
+  completeHorizon(f, gait, h);
+}
+
+void completeHorizon(const CentroidalFormulation& f, const GaitSchedule& gait, Horizon& h) {
+  const int N = static_cast<int>(h.xref.size()) - 1;
   h.nodes.resize(N + 1);
   h.touchdown.resize(N + 1);
   for (int k = 0; k <= N; ++k) {
@@ -159,6 +164,35 @@ const MpcSolution& DdpMpc::update(const MpcInput& input, const GaitSchedule& gai
   }
   s.forces = s.forceTrajectory[0];
   return s;
+}
+
+double frictionViolation(const CentroidalFormulation& f, const MpcSolution& s) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < s.forceTrajectory.size(); ++k) {
+    for (int i = 0; i < kFeet; ++i) {
+      if (!s.contacts[k][i]) continue;
+      const auto g = f.frictionMatrix() * s.forceTrajectory[k][i] - f.frictionBound();
+      worst = std::max(worst, g.maxCoeff());
+    }
+  }
+  return worst;
+}
+
+double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s) {
+  double worst = 0.0;
+  for (std::size_t k = 1; k < s.states.size(); ++k) {
+    const Contacts& c = s.contacts[k];
+    StateVector x(f.nx());
+    x.head<12>() = s.states[k];
+    NodeSpec node = f.makeNode(c, s.footholds[k], s.reference[k]);
+    if (f.nx() == 20) {
+      for (int i = 0; i < kFeet; ++i) x.segment<2>(12 + 2 * i) = s.footholds[k][i].head<2>();
+    }
+    for (int i = 0; i < kFeet; ++i) {
+      if (c[i]) worst = std::max(worst, f.kinematic(node, i, x, 1.0, nullptr, nullptr));
+    }
+  }
+  return worst;
 }
 
 }  // namespace ocp

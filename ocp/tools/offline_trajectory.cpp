@@ -36,11 +36,11 @@ int main(int argc, char** argv) {
     std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(),
                 static_cast<int>(profile.duration() / f.config().dt), variant.c_str());
     const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, height);
-    std::printf("%s after %d iterations, %.2f s%s\n", t.status.c_str(), t.iterations, t.seconds,
-                t.ok ? "; the friction and kinematic constraints hold as hard constraints" : " (no valid plan)");
+    std::printf("%s after %d iterations, %.2f s%s\n", t.plan.status, t.plan.iterations, t.plan.solveSeconds,
+                t.plan.ok ? "; the friction and kinematic constraints hold as hard constraints" : " (no valid plan)");
     writeTrajectory(t, out, command);
     std::printf("wrote %s/trajectory.csv and %s/metadata.json\n", out.c_str(), out.c_str());
-    return t.ok ? 0 : 1;
+    return t.plan.ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

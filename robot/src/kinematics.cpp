@@ -102,14 +102,14 @@ Motion frameVelocity(const Model& model, const Data& data, int frameId, Referenc
 
 Motion frameClassicalAcceleration(const Model& model, const Data& data, int frameId, ReferenceFrame rf) {
   requireLevel(data, 2, "frameClassicalAcceleration");
-  const Frame& fr = model.frames[frameId];
-  const Motion vf = fr.placement.actInv(data.v[fr.body]);
-  Motion af = fr.placement.actInv(data.a[fr.body]);
-  af.v += vf.w.cross(vf.v);  // spatial → classical: add ω × v
   if (rf == ReferenceFrame::WORLD) {
     throw std::invalid_argument("frameClassicalAcceleration: use LOCAL or LOCAL_WORLD_ALIGNED (a classical "
                                 "acceleration is a property of a point, not of the world origin)");
   }
+  const Frame& fr = model.frames[frameId];
+  const Motion vf = fr.placement.actInv(data.v[fr.body]);
+  Motion af = fr.placement.actInv(data.a[fr.body]);
+  af.v += vf.w.cross(vf.v);  // spatial → classical: add ω × v
   return express(data, frameId, af, rf);
 }
 

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "robot/statics.hpp"
+
 namespace robot::solo12 {
 
 std::string defaultUrdfPath() { return std::string(SOLO_MODELS_DIR) + "/solo12.urdf"; }
@@ -46,6 +48,12 @@ ConfigVector standingConfiguration(const Model& model, const Eigen::Ref<const Ei
   for (int id : footFrameIds(model)) lowest = std::min(lowest, data.oMf[id].p.z());
   q[2] = groundHeight + kFootRadius - lowest;
   return q;
+}
+
+Eigen::VectorXd standingTorques(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& qj) {
+  Data data(model);
+  const auto feet = footFrameIds(model);
+  return staticEquilibrium(model, data, standingConfiguration(model, qj), {feet.begin(), feet.end()}).tau;
 }
 
 }  // namespace robot::solo12

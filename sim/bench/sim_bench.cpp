@@ -15,11 +15,9 @@ const Model& solo() {
 }
 
 JointCommand standingCommand() {
-  Data data(solo());
-  const auto feet = solo12::footFrameIds(solo());
   JointCommand cmd;
   cmd.q = solo12::qInit();
-  cmd.tau = staticEquilibrium(solo(), data, solo12::standingConfiguration(solo(), cmd.q), {feet.begin(), feet.end()}).tau;
+  cmd.tau = solo12::standingTorques(solo(), cmd.q);
   cmd.kp.setConstant(3.0);
   cmd.kd.setConstant(0.3);
   return cmd;

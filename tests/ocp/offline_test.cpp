@@ -16,23 +16,18 @@ TEST(Offline, AWholeScenarioIsPlannedOnceWithHardConstraintsAndWrittenOut) {
   IpoptSettings settings;
   settings.deadline = 0.0;
   const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, soloComHeight());
-  ASSERT_TRUE(t.ok) << t.status;
+  const MpcSolution& p = t.plan;
+  ASSERT_TRUE(p.ok) << p.status;
   const int N = 200;
-  ASSERT_EQ(static_cast<int>(t.states.size()), N + 1);
+  ASSERT_EQ(static_cast<int>(p.states.size()), N + 1);
   // the hard constraints hold everywhere; the plan follows the reference
-  MpcSolution view;
-  view.states = t.states;
-  view.reference = t.reference;
-  view.forceTrajectory = t.forces;
-  view.footholds = t.footholds;
-  view.contacts = t.contacts;
-  EXPECT_LE(frictionViolation(f, view), 1e-6);
-  EXPECT_LE(kinematicViolation(f, view), 1e-6);
+  EXPECT_LE(frictionViolation(f, p), 1e-6);
+  EXPECT_LE(kinematicViolation(f, p), 1e-6);
   double worst = 0.0;
-  for (int k = 0; k <= N; ++k) worst = std::max(worst, std::abs(t.states[k][6] - t.reference[k][6]));
+  for (int k = 0; k <= N; ++k) worst = std::max(worst, std::abs(p.states[k][6] - p.reference[k][6]));
   EXPECT_LT(worst, 0.1);
-  std::printf("offline, %d nodes: %s in %d iterations, %.3f s; worst vx tracking error %.3f m/s\n", N, t.status.c_str(),
-              t.iterations, t.seconds, worst);
+  std::printf("offline, %d nodes: %s in %d iterations, %.3f s; worst vx tracking error %.3f m/s\n", N, p.status,
+              p.iterations, p.solveSeconds, worst);
   // the files a person (or the closed loop) reads back
   const std::string dir = ::testing::TempDir() + "/offline_plan";
   writeTrajectory(t, dir, "offline_test");

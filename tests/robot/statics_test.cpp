@@ -33,6 +33,7 @@ TEST_F(StaticsTest, FourFeetCarryTheWeight) {
   }
   EXPECT_TRUE(generalised.isApprox(gravityTerm(model(), data, q), 1e-10));
   EXPECT_LT(eq.tau.cwiseAbs().maxCoeff(), 1.0);  // well within the 2.5 N·m of the motors
+  EXPECT_TRUE(solo12::standingTorques(model(), solo12::qInit()).isApprox(eq.tau, 1e-14));
 }
 
 TEST_F(StaticsTest, NoContactIsAnError) {

@@ -22,13 +22,9 @@ class BulletTest : public ::testing::Test {
 
 // Joint PD at q* plus the static feed-forward that carries the weight through the four feet.
 JointCommand standingCommand(const Model& model, const JointVector& qj, double kp = 3.0, double kd = 0.3) {
-  Data data(model);
-  const ConfigVector q = solo12::standingConfiguration(model, qj);
-  const auto feet = solo12::footFrameIds(model);
-  const StaticEquilibrium eq = staticEquilibrium(model, data, q, {feet.begin(), feet.end()});
   JointCommand cmd;
   cmd.q = qj;
-  cmd.tau = eq.tau;
+  cmd.tau = solo12::standingTorques(model, qj);
   cmd.kp.setConstant(kp);
   cmd.kd.setConstant(kd);
   return cmd;

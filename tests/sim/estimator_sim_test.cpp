@@ -20,9 +20,6 @@ TEST(EstimatorInSimulation, VelocityMatchesTheTruthOfASwayingBase) {
   const std::array<bool, 4> stance{true, true, true, true};
   estimator.reset(simulation.read(), stance);
 
-  Data data(model);
-  const auto feet = solo12::footFrameIds(model);
-  const std::vector<int> contacts(feet.begin(), feet.end());
   double errSq = 0.0, truthSq = 0.0;
   int n = 0;
   const double dt = simulation.controlPeriod();
@@ -34,8 +31,7 @@ TEST(EstimatorInSimulation, VelocityMatchesTheTruthOfASwayingBase) {
       cmd.q.segment<3>(3 * leg) << 0.0, 0.9 + 0.08 * s, -1.64 + 0.1 * s;
       cmd.v.segment<3>(3 * leg) << 0.0, 0.08 * 2 * M_PI * f * c, 0.1 * 2 * M_PI * f * c;
     }
-    const ConfigVector qs = solo12::standingConfiguration(model, cmd.q);
-    cmd.tau = staticEquilibrium(model, data, qs, contacts).tau;
+    cmd.tau = solo12::standingTorques(model, cmd.q);
     cmd.kp.setConstant(10.0);
     cmd.kd.setConstant(0.3);
     simulation.send(cmd);

@@ -65,9 +65,4 @@ class IpoptMpc final : public CentroidalMpc {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The largest violation of the friction pyramid and f_z bounds by the forces of a solution (N), and of
-/// the kinematic limit by its states and footholds (m², nodes 1..N).
-double frictionViolation(const CentroidalFormulation& f, const MpcSolution& s);
-double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s);
-
 }  // namespace ocp

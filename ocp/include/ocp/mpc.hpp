@@ -42,6 +42,8 @@ struct Horizon {
   std::vector<Contacts> touchdown;
 };
 void planHorizon(const CentroidalFormulation& f, const MpcInput& input, const GaitSchedule& gait, Horizon& h);
+/// The node specs and touchdowns of h from its reference and footholds (nodes 0..xref.size() − 1).
+void completeHorizon(const CentroidalFormulation& f, const GaitSchedule& gait, Horizon& h);
 
 /// A centroidal MPC, whatever its solver: the controller swaps implementations by name.
 class CentroidalMpc {
@@ -87,5 +89,10 @@ class DdpMpc final : public CentroidalMpc {
   DdpResult result_;
   MpcSolution solution_;
 };
+
+/// The largest violation of the friction pyramid and f_z bounds by the forces of a solution (N), and of
+/// the kinematic limit by its states and footholds (m², nodes 1..N).
+double frictionViolation(const CentroidalFormulation& f, const MpcSolution& s);
+double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s);
 
 }  // namespace ocp

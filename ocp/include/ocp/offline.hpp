@@ -7,18 +7,11 @@
 
 namespace ocp {
 
-/// A planned trajectory over nodes k = 0..N (t_k = k Δt): CoM states, the reference, the forces of
-/// nodes 0..N−1 (zero on swing feet), the footholds and contacts of every node.
+/// A planned trajectory over nodes k = 0..N (t_k = k Δt): the plan (states, reference, forces of nodes
+/// 0..N−1, footholds and contacts of every node, status, iterations, cost, solve time) and its Δt.
 struct OfflineTrajectory {
-  bool ok = false;
-  std::string status;
-  int iterations = 0;
-  double seconds = 0.0;
-  double cost = 0.0;
+  MpcSolution plan;
   double dt = 0.02;
-  std::vector<Vector12> states, reference;
-  std::vector<FootVectors> forces, footholds;
-  std::vector<Contacts> contacts;
 };
 
 /// Plans `profile` (from rest at the origin, the CoM at `height`, feet under the shoulders) over

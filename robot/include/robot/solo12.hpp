@@ -32,5 +32,8 @@ Eigen::VectorXd qInit();
 /// the lowest foot sphere touches the ground plane z = groundHeight.
 ConfigVector standingConfiguration(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& qj,
                                    double x = 0.0, double y = 0.0, double groundHeight = 0.0);
+/// The static feed-forward joint torques of standing at joints qj on all four feet (standingConfiguration):
+/// gravity carried through the feet (staticEquilibrium). With them a soft joint PD holds the posture.
+Eigen::VectorXd standingTorques(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& qj);
 
 }  // namespace robot::solo12
