@@ -28,6 +28,7 @@ add_subdirectory(robot)
 add_subdirectory(sim)
 add_subdirectory(ocp)
 add_subdirectory(wbc)
+add_subdirectory(experiments)
 
 if(SOLO_BUILD_TESTS)
   enable_testing()

@@ -1,5 +1,6 @@
 # The Ipopt MPC (ocp::IpoptSettings). Options keep Ipopt's own names; one Ipopt rejects is an error.
-deadline: 0.015          # s of wall time per update (the MPC period is 0.02 s); 0: none
+deadline: 0.015          # s of wall time per warm-started update (the MPC period is 0.02 s); 0: none
+cold_deadline: 0.1       # s for a cold start (first update, after a failure): it seeds the warm starts
 warm_start: true         # start from the previous solution shifted one node, primal and dual
 options:
   tol: 1e-6

@@ -137,10 +137,11 @@ struct IpoptMpc::Impl {
     }
     nlp->deadlineHit = false;
     nlp->iterations = 0;
-    nlp->deadline = settings.deadline > 0.0
-                        ? std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                                 std::chrono::duration<double>(settings.deadline))
-                        : std::chrono::steady_clock::time_point::max();
+    const double deadline = warm ? settings.deadline : settings.coldDeadline;
+    nlp->deadline = deadline > 0.0 ? std::chrono::steady_clock::now() +
+                                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(deadline))
+                                   : std::chrono::steady_clock::time_point::max();
     return app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   }
 };

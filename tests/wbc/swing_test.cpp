@@ -46,6 +46,21 @@ TEST(SwingTrajectory, LiftsToTheApexAndLandsOnTheTargetAtRest) {
   EXPECT_LT(s.acceleration().head<2>().norm(), 1e-3);
 }
 
+TEST(SwingTrajectory, AFixedTargetGivesTheLiftOffQuinticAtEveryTick) {
+  // re-planning from the state of the current polynomial at each tick must advance the foot: with a fixed
+  // target the re-planned quintic is the one from lift-off (half way at mid-swing, by symmetry)
+  SwingTrajectory s(0.05, 0.04);
+  const double T = 0.24;
+  s.start(Eigen::Vector3d(0.0, 0.1, 0.0155), T);
+  const Quintic x = Quintic::connect(0.0, 0.0, 0.0, 0.08, T);
+  for (int k = 1; k <= 240; ++k) {
+    s.update(k * 0.001, Eigen::Vector2d(0.08, 0.1));
+    ASSERT_NEAR(s.position().x(), x.position(k * 0.001), 1e-12) << k;
+    ASSERT_NEAR(s.velocity().x(), x.velocity(k * 0.001), 1e-10) << k;
+    if (k == 120) EXPECT_NEAR(s.position().x(), 0.04, 1e-12);
+  }
+}
+
 TEST(SwingTrajectory, TheTargetIsFrozenInTheLastFortyMilliseconds) {
   SwingTrajectory s(0.05, 0.04);
   const double T = 0.24;

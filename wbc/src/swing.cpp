@@ -29,7 +29,7 @@ void SwingTrajectory::start(const Eigen::Vector3d& p0, double duration) {
   if (!(duration > 0.0)) throw std::invalid_argument("SwingTrajectory: the swing duration must be positive");
   T_ = duration;
   z0_ = p0.z();
-  planStart_ = 0.0;
+  planStart_ = stateTime_ = 0.0;
   p_ = p0;
   v_.setZero();
   a_.setZero();
@@ -41,15 +41,18 @@ void SwingTrajectory::update(double t, const Eigen::Vector2d& target) {
   if (t < 0.0 || t > T_ + 1e-9) {
     throw std::invalid_argument("SwingTrajectory: t = " + std::to_string(t) + " outside the swing [0, " + std::to_string(T_) + "]");
   }
-  if (T_ - t > freeze_) {
-    // re-plan from the commanded state now: position, velocity and acceleration stay continuous
-    x_ = Quintic::connect(p_.x(), v_.x(), a_.x(), target.x(), T_ - t);
-    y_ = Quintic::connect(p_.y(), v_.y(), a_.y(), target.y(), T_ - t);
-    planStart_ = t;
+  // re-planned (before the freeze) from the commanded state of the last tick towards the target, then
+  // evaluated at t: position, velocity and acceleration stay continuous, and a fixed target gives the
+  // lift-off quintic
+  if (T_ - stateTime_ > freeze_ + 1e-9) {
+    x_ = Quintic::connect(p_.x(), v_.x(), a_.x(), target.x(), T_ - stateTime_);
+    y_ = Quintic::connect(p_.y(), v_.y(), a_.y(), target.y(), T_ - stateTime_);
+    planStart_ = stateTime_;
   }
   const double tau = t - planStart_;
   p_.x() = x_.position(tau), v_.x() = x_.velocity(tau), a_.x() = x_.acceleration(tau);
   p_.y() = y_.position(tau), v_.y() = y_.velocity(tau), a_.y() = y_.acceleration(tau);
+  stateTime_ = t;
   // z = z0 + h s(t), s = t³ (T − t)³ / (T/2)⁶
   const double k = apex_ / std::pow(0.5 * T_, 6), u = T_ - t;
   p_.z() = z0_ + k * t * t * t * u * u * u;

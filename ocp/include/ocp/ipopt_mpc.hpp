@@ -17,7 +17,11 @@ std::mutex& ipoptMutex();
 /// Ipopt's options by Ipopt's own names (values as text: each is applied as an integer, a number or
 /// a string, whichever Ipopt accepts; an option Ipopt rejects is an error naming it).
 struct IpoptSettings {
-  double deadline = 0.015;  ///< s of wall time per update (Ipopt 3.11 has none of its own); 0: no deadline
+  double deadline = 0.015;  ///< s of wall time per warm-started update (Ipopt 3.11 has none of its own); 0: none
+  /// s of wall time for a cold start (the first update, or after a failure); 0: none. Longer than
+  /// `deadline`, so that a cold start can finish and seed the warm starts (the caller may still reject
+  /// the late plan and use its fallback meanwhile).
+  double coldDeadline = 0.1;
   bool warmStart = true;    ///< start from the previous solution shifted, primal and dual
   std::map<std::string, std::string> options = {
       {"tol", "1e-6"}, {"max_iter", "100"}, {"mu_strategy", "monotone"}, {"hessian_approximation", "exact"},
@@ -32,11 +36,15 @@ struct IpoptSettings {
   template <class V>
   void fields(V& v) {
     v("deadline", deadline);
+    v("cold_deadline", coldDeadline);
     v("warm_start", warmStart);
     v("options", options);
     v("warm_options", warmOptions);
   }
-  void validate() const { robot::config::require(deadline >= 0.0, "deadline", deadline, ">= 0 s"); }
+  void validate() const {
+    robot::config::require(deadline >= 0.0, "deadline", deadline, ">= 0 s");
+    robot::config::require(coldDeadline >= 0.0, "cold_deadline", coldDeadline, ">= 0 s");
+  }
 };
 
 /// The transcription (direct multiple shooting): variables x_1..x_N (x_0 is the fixed estimate), the

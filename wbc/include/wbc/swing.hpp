@@ -32,7 +32,8 @@ class SwingTrajectory {
  private:
   double apex_, freeze_;
   double T_ = 0.0, z0_ = 0.0;
-  double planStart_ = 0.0;  // lift-off time of the current x, y polynomials
+  double planStart_ = 0.0;  // start time of the current x, y polynomials (since lift-off)
+  double stateTime_ = 0.0;  // time of the commanded state p_, v_, a_
   Quintic x_, y_;
   Eigen::Vector3d p_ = Eigen::Vector3d::Zero(), v_ = Eigen::Vector3d::Zero(), a_ = Eigen::Vector3d::Zero();
 };

@@ -1,0 +1,12 @@
+# experiments: the closed-loop walk in Bullet written to a run folder (config, CSV, JSON, SVG), and the
+# commands around it. Depends on every layer.
+add_library(experiments
+  src/plot.cpp
+  src/walk.cpp)
+target_include_directories(experiments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(experiments PUBLIC solo::wbc solo::sim PRIVATE solo_warnings)
+target_compile_definitions(experiments PUBLIC SOLO_EXPERIMENTS_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
+add_library(solo::experiments ALIAS experiments)
+
+add_executable(solo12_walk tools/walk.cpp)
+target_link_libraries(solo12_walk PRIVATE solo::experiments solo_warnings)

@@ -1,0 +1,33 @@
+#pragma once
+// Line plots written straight to SVG (no plotting dependency): a figure of stacked panels sharing x.
+#include <string>
+#include <vector>
+
+namespace experiments {
+
+/// A figure of panels stacked vertically; each panel has its own y axis and legend. Axis ranges come
+/// from the data (with 5 % margin) unless `equalAspect` (top views: one metre is as long on both axes).
+class SvgFigure {
+ public:
+  struct Series {
+    std::string label, color;
+    std::vector<double> x, y;
+    bool dashed = false;
+  };
+  struct Panel {
+    std::string title, xlabel, ylabel;
+    std::vector<Series> series;
+    bool equalAspect = false;
+  };
+
+  explicit SvgFigure(double width = 900, double panelHeight = 260) : width_(width), panelHeight_(panelHeight) {}
+  Panel& addPanel(std::string title, std::string xlabel, std::string ylabel);
+  /// Writes the figure; throws std::runtime_error naming the file if it cannot be written.
+  void write(const std::string& path) const;
+
+ private:
+  double width_, panelHeight_;
+  std::vector<Panel> panels_;
+};
+
+}  // namespace experiments

@@ -1,0 +1,65 @@
+#pragma once
+// The main job: one closed-loop walk of the Solo-12 in Bullet with a chosen MPC, written to a run folder.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ocp/reference.hpp"
+#include "sim/config.hpp"
+#include "wbc/controller.hpp"
+
+namespace experiments {
+
+/// A run: the scenario, the controller and the simulation. Strict YAML (unknown keys are errors);
+/// defaults in experiments/configs/walk.yaml.
+struct WalkConfig {
+  std::string scenario = "forward";  ///< forward | s-curve | stand | custom (then `knots`)
+  std::vector<ocp::VelocityProfile::Knot> knots;  ///< the reference of a custom scenario
+  double timeScale = 1.0;     ///< knot times × this (a short version of a scenario: < 1)
+  double duration = 0.0;      ///< s of walking; 0: the scenario's own (last knot + 1 s)
+  wbc::ControllerConfig controller;
+  sim::SimConfig sim;
+
+  template <class V>
+  void fields(V& v) {
+    v("scenario", scenario);
+    v("knots", knots);
+    v("time_scale", timeScale);
+    v("duration", duration);
+    v("controller", controller);
+    v("sim", sim);
+  }
+  void validate() const;
+  /// The reference profile of the scenario (time-scaled).
+  ocp::VelocityProfile profile() const;
+};
+
+/// What a run measured. Velocities of the base in its heading frame (forward, lateral, yaw rate) from
+/// the simulation's ground truth. The hold phase is the longest stretch where the reference forward
+/// velocity stays at its maximum (forward: 4–6 s; s-curve: 3–9 s; stand: the whole run).
+struct WalkSummary {
+  std::string mpc;                 ///< e.g. "footsteps-ipopt"
+  bool fell = false;               ///< base below 0.1 m, tilt over 0.8 rad, or damping mode entered
+  std::string dampingReason;
+  double walkedSeconds = 0.0, distance = 0.0;  ///< walking time simulated, base distance travelled (m)
+  double holdStart = 0.0, holdEnd = 0.0;       ///< the hold phase (s of walking time)
+  double rmsForward = 0.0, rmsLateral = 0.0, rmsYawRate = 0.0;  ///< hold phase, against the reference
+  double oscillationForward = 0.0;  ///< half peak-to-peak of the forward velocity in the hold phase (m/s)
+  double oscillationRoll = 0.0, oscillationPitch = 0.0;  ///< half peak-to-peak in the hold phase (rad)
+  double minHeight = 0.0;           ///< lowest base height while walking (m)
+  double peakTorque = 0.0, peakFeedForward = 0.0;  ///< |τ| applied, |τ_ff| commanded (N·m)
+  double frictionViolation = 0.0;   ///< largest (|f_t| − μ f_n)⁺ of the applied (Bullet) foot forces, μ of the MPC (N)
+  double plannedFrictionViolation = 0.0, plannedKinematicViolation = 0.0;  ///< of the MPC plans used (N, m²)
+  double solveMedian = 0.0, solveP99 = 0.0, solveMax = 0.0;  ///< primary solver wall time per update (s)
+  double wallSeconds = 0.0, realTimeFactor = 0.0;
+  wbc::ControllerStats stats;
+};
+
+/// Runs the walk and writes `outDir`: config.yaml (resolved), timeseries.csv (one row per tick),
+/// mpc.csv (one row per MPC update), summary.json, velocities.svg and top_view.svg. Files are flushed
+/// as the run goes and the summary is written even when the run fails midway (with its error), then
+/// the error is rethrown. `progress` (if set) receives a line about once per simulated second.
+WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const std::string& command = "",
+                    const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace experiments

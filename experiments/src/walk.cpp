@@ -1,0 +1,294 @@
+#include "experiments/walk.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "experiments/plot.hpp"
+#include "robot/estimator.hpp"
+#include "robot/solo12.hpp"
+#include "sim/bullet_simulation.hpp"
+
+namespace experiments {
+
+using robot::Matrix3;
+using robot::Vector3;
+
+void WalkConfig::validate() const {
+  using robot::config::require;
+  const bool named = scenario == "forward" || scenario == "s-curve" || scenario == "stand";
+  require(named || scenario == "custom", "scenario", scenario, "forward, s-curve, stand or custom");
+  require(scenario != "custom" || knots.size() >= 2, "knots", "at least two knots for a custom scenario");
+  require(scenario == "custom" || knots.empty(), "knots", "only with scenario: custom");
+  require(timeScale > 0.0, "time_scale", timeScale, "> 0");
+  require(duration >= 0.0, "duration", duration, ">= 0 s");
+  controller.validate();
+  sim.validate();
+  robot::config::require(std::abs(sim.controlPeriod - controller.estimator.dt) < 1e-12, "sim.control_period",
+                         sim.controlPeriod, "equal to controller.estimator.dt");
+}
+
+ocp::VelocityProfile WalkConfig::profile() const {
+  std::vector<ocp::VelocityProfile::Knot> k =
+      scenario == "custom" ? knots : ocp::VelocityProfile::named(scenario).knots();
+  for (auto& knot : k) knot.t *= timeScale;
+  return ocp::VelocityProfile(k);
+}
+
+namespace {
+
+/// Planar velocity (forward, lateral, yaw rate) in the heading frame of a base with orientation R and
+/// world linear and angular velocity.
+Vector3 headingVelocity(const Matrix3& R, const Vector3& vWorld, const Vector3& wWorld) {
+  const double yaw = std::atan2(R(1, 0), R(0, 0)), c = std::cos(yaw), s = std::sin(yaw);
+  return {c * vWorld.x() + s * vWorld.y(), -s * vWorld.x() + c * vWorld.y(), wWorld.z()};
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? (1.0 - f) * v[i] + f * v[i + 1] : v[i];
+}
+
+// The longest stretch of knots at the maximum forward velocity.
+std::pair<double, double> holdPhase(const ocp::VelocityProfile& p, double end) {
+  const auto& k = p.knots();
+  double vmax = -1e9;
+  for (const auto& knot : k) vmax = std::max(vmax, knot.vx);
+  double best0 = 0.0, best1 = 0.0;
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    if (std::abs(k[i].vx - vmax) > 1e-9) continue;
+    std::size_t j = i;
+    while (j + 1 < k.size() && std::abs(k[j + 1].vx - vmax) < 1e-9) ++j;
+    const double t1 = j + 1 == k.size() ? end : k[j].t;
+    if (t1 - k[i].t > best1 - best0) best0 = k[i].t, best1 = t1;
+    i = j;
+  }
+  return {best0, std::min(best1, end)};
+}
+
+class File {
+ public:
+  explicit File(const std::string& path) : f_(std::fopen(path.c_str(), "w")), path_(path) {
+    if (!f_) throw std::runtime_error("cannot write '" + path + "'");
+  }
+  ~File() {
+    if (f_) std::fclose(f_);
+  }
+  std::FILE* get() const { return f_; }
+  void flush() const { std::fflush(f_); }
+
+ private:
+  std::FILE* f_;
+  std::string path_;
+};
+
+void writeSummary(const WalkSummary& s, const std::string& path, const std::string& command, const std::string& error) {
+  File f(path);
+  auto q = [](const std::string& t) {
+    std::string o = "\"";
+    for (char c : t) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    return o + "\"";
+  };
+  const auto& st = s.stats;
+  std::fprintf(f.get(),
+               "{\n  \"mpc\": %s,\n  \"command\": %s,\n  \"error\": %s,\n  \"fell\": %s,\n  \"damping_reason\": %s,\n"
+               "  \"walked_s\": %.4f,\n  \"distance_m\": %.4f,\n  \"hold_phase_s\": [%.3f, %.3f],\n"
+               "  \"rms_forward_mps\": %.5f,\n  \"rms_lateral_mps\": %.5f,\n  \"rms_yaw_rate_radps\": %.5f,\n"
+               "  \"oscillation_forward_mps\": %.5f,\n  \"oscillation_roll_rad\": %.5f,\n  \"oscillation_pitch_rad\": %.5f,\n"
+               "  \"min_height_m\": %.4f,\n  \"peak_torque_Nm\": %.4f,\n  \"peak_feed_forward_Nm\": %.4f,\n"
+               "  \"friction_violation_applied_N\": %.5f,\n  \"friction_violation_planned_N\": %.3g,\n"
+               "  \"kinematic_violation_planned_m2\": %.3g,\n"
+               "  \"solve_s\": {\"median\": %.6f, \"p99\": %.6f, \"max\": %.6f},\n"
+               "  \"wall_s\": %.3f,\n  \"real_time_factor\": %.3f,\n"
+               "  \"mpc_updates\": %d,\n  \"fallbacks\": {\"primary_failures\": %d, \"late\": %d, \"injected\": %d, "
+               "\"ddp\": %d, \"shifted\": %d, \"exhausted\": %d, \"skipped\": %d},\n  \"qp_failures\": %d\n}\n",
+               q(s.mpc).c_str(), q(command).c_str(), error.empty() ? "null" : q(error).c_str(), s.fell ? "true" : "false",
+               q(s.dampingReason).c_str(), s.walkedSeconds, s.distance, s.holdStart, s.holdEnd, s.rmsForward,
+               s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll, s.oscillationPitch, s.minHeight,
+               s.peakTorque, s.peakFeedForward, s.frictionViolation, s.plannedFrictionViolation,
+               s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.wallSeconds, s.realTimeFactor,
+               st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.ddpFallbacks, st.shiftedFallbacks,
+               st.planExhausted, st.skippedUpdates, st.qpFailures);
+}
+
+const char* kLegs[4] = {"FL", "FR", "HL", "HR"};
+
+void writeHeader(std::FILE* f) {
+  std::fprintf(f, "t,walk_t,mode,ref_vx,ref_vy,ref_wz,est_vx,est_vy,est_wz,vx,vy,wz,x,y,z,roll,pitch,yaw,plan_age,qp");
+  for (const char* leg : kLegs) std::fprintf(f, ",contact_%s", leg);
+  for (const char* what : {"f_mpc", "f_wbc", "f_comp", "f_sim", "foot", "foot_target"}) {
+    for (const char* leg : kLegs) {
+      for (const char* axis : {"x", "y", "z"}) std::fprintf(f, ",%s_%s_%s", what, leg, axis);
+    }
+  }
+  for (const char* what : {"q", "q_cmd", "tau", "tau_ff"}) {
+    for (int j = 0; j < 12; ++j) std::fprintf(f, ",%s_%d", what, j);
+  }
+  std::fprintf(f, "\n");
+}
+
+}  // namespace
+
+WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const std::string& command,
+                    const std::function<void(const std::string&)>& progress) {
+  config.validate();
+  std::filesystem::create_directories(outDir);
+  robot::config::save(config, outDir + "/config.yaml");
+  const ocp::VelocityProfile profile = config.profile();
+  const double duration = config.duration > 0.0 ? config.duration : profile.duration();
+
+  const robot::Model model = robot::solo12::loadModel();
+  sim::BulletSimulation simulation(model, config.sim);
+  wbc::Controller controller(model, config.controller, profile);
+  WalkSummary s;
+  s.mpc = controller.mpcName();
+  std::tie(s.holdStart, s.holdEnd) = holdPhase(profile, duration);
+
+  File series(outDir + "/timeseries.csv");
+  writeHeader(series.get());
+  const double dt = config.sim.controlPeriod, mu = config.controller.ocp.mu;
+  const long ticks = std::lround((config.controller.hold + duration) / dt);
+  std::vector<double> t, vx, vy, wz, rvx, rvy, rwz, px, py, holdVx, holdRoll, holdPitch;
+  double sumForward = 0.0, sumLateral = 0.0, sumYaw = 0.0;
+  int holdSamples = 0;
+  s.minHeight = 1e9;
+  Vector3 lastPosition = Vector3::Zero();
+  std::string error;
+  const auto wall0 = std::chrono::steady_clock::now();
+  try {
+    for (long k = 0; k < ticks; ++k) {
+      controller.step(simulation);
+      const wbc::TickRecord& r = controller.record();
+      const sim::GroundTruth& gt = simulation.groundTruth();
+      const Eigen::Quaterniond quat(gt.q[6], gt.q[3], gt.q[4], gt.q[5]);
+      const Matrix3 R = quat.toRotationMatrix();
+      const Vector3 v = headingVelocity(R, R * gt.v.head<3>(), R * gt.v.segment<3>(3));
+      const Matrix3 Re = r.estimate.orientation.toRotationMatrix();
+      const Vector3 ve = headingVelocity(Re, r.estimate.linearVelocityWorld, Re * r.estimate.angularVelocity);
+      const Vector3 rpy = robot::rpyFromRotation(R);
+      const Vector3 position = gt.q.head<3>();
+      std::FILE* f = series.get();
+      std::fprintf(f, "%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%s",
+                   r.time, r.walkTime, wbc::toString(r.mode), r.reference.vx, r.reference.vy, r.reference.wz, ve.x(),
+                   ve.y(), ve.z(), v.x(), v.y(), v.z(), position.x(), position.y(), position.z(), rpy.x(), rpy.y(), rpy.z(),
+                   r.planAge, wbc::toString(r.qpStatus));
+      for (bool c : r.contacts) std::fprintf(f, ",%d", c ? 1 : 0);
+      for (const auto* forces : {&r.mpcForces, &r.forces, &r.compensation, &gt.footForces, &r.feet, &r.feetTarget}) {
+        for (const Vector3& fi : *forces) std::fprintf(f, ",%.4f,%.4f,%.4f", fi.x(), fi.y(), fi.z());
+      }
+      const robot::JointVector qMeasured = r.estimate.q.tail<12>();
+      for (const robot::JointVector* j : {&qMeasured, &r.command.q, &gt.torques, &r.command.tau}) {
+        for (int i = 0; i < 12; ++i) std::fprintf(f, ",%.5f", (*j)[i]);
+      }
+      std::fprintf(f, "\n");
+
+      // metrics while walking
+      if (r.walkTime >= 0.0) {
+        if (k > 0) s.distance += (position - lastPosition).head<2>().norm();
+        s.walkedSeconds = r.walkTime + dt;
+        s.minHeight = std::min(s.minHeight, position.z());
+        if (r.mode == wbc::Mode::Walk) s.peakFeedForward = std::max(s.peakFeedForward, r.command.tau.cwiseAbs().maxCoeff());
+        s.peakTorque = std::max(s.peakTorque, gt.torques.cwiseAbs().maxCoeff());
+        for (int i = 0; i < 4; ++i) {
+          const Vector3& fi = gt.footForces[i];
+          if (fi.z() <= 0.0) continue;
+          s.frictionViolation =
+              std::max({s.frictionViolation, std::abs(fi.x()) - mu * fi.z(), std::abs(fi.y()) - mu * fi.z()});
+        }
+        if (k % 10 == 0) {
+          t.push_back(r.walkTime), vx.push_back(v.x()), vy.push_back(v.y()), wz.push_back(v.z());
+          rvx.push_back(r.reference.vx), rvy.push_back(r.reference.vy), rwz.push_back(r.reference.wz);
+          px.push_back(position.x()), py.push_back(position.y());
+        }
+        if (r.walkTime >= s.holdStart && r.walkTime < s.holdEnd) {
+          sumForward += std::pow(v.x() - r.reference.vx, 2);
+          sumLateral += std::pow(v.y() - r.reference.vy, 2);
+          sumYaw += std::pow(v.z() - r.reference.wz, 2);
+          ++holdSamples;
+          holdVx.push_back(v.x()), holdRoll.push_back(rpy.x()), holdPitch.push_back(rpy.y());
+        }
+      }
+      lastPosition = position;
+      if (position.z() < 0.1 || std::abs(rpy.x()) > 0.8 || std::abs(rpy.y()) > 0.8 || r.mode == wbc::Mode::Damping) {
+        s.fell = true;
+        if (progress) progress("fell at t = " + std::to_string(r.time) + " s (" + wbc::toString(r.mode) + ")");
+        break;
+      }
+      if (progress && (k + 1) % std::lround(1.0 / dt) == 0) {
+        series.flush();
+        char line[200];
+        std::snprintf(line, sizeof line, "t = %5.2f s  vx = %+.3f (ref %+.3f) m/s  wz = %+.3f (ref %+.3f) rad/s  z = %.3f m  %s",
+                      r.walkTime, v.x(), r.reference.vx, v.z(), r.reference.wz, position.z(), wbc::toString(r.mode));
+        progress(line);
+      }
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  s.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  s.realTimeFactor = (s.walkedSeconds + config.controller.hold) / std::max(1e-9, s.wallSeconds);
+  s.stats = controller.stats();
+  s.dampingReason = s.stats.dampingReason;
+  if (holdSamples > 0) {
+    s.rmsForward = std::sqrt(sumForward / holdSamples);
+    s.rmsLateral = std::sqrt(sumLateral / holdSamples);
+    s.rmsYawRate = std::sqrt(sumYaw / holdSamples);
+    auto half = [](const std::vector<double>& x) {
+      const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+      return 0.5 * (*hi - *lo);
+    };
+    s.oscillationForward = half(holdVx), s.oscillationRoll = half(holdRoll), s.oscillationPitch = half(holdPitch);
+  }
+  if (s.minHeight > 1e8) s.minHeight = 0.0;
+
+  // the solver log
+  std::vector<double> solve;
+  {
+    File mpc(outDir + "/mpc.csv");
+    std::fprintf(mpc.get(), "t,source,primary_status,primary_ok,late,injected,iterations,primary_s,backup_s,"
+                            "friction_violation_N,kinematic_violation_m2\n");
+    for (const wbc::MpcRecord& m : controller.mpcLog()) {
+      std::fprintf(mpc.get(), "%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.4g,%.4g\n", m.time, wbc::toString(m.source),
+                   m.primaryStatus, m.primaryOk, m.primaryLate, m.injected, m.iterations, m.primarySeconds,
+                   m.backupSeconds, m.frictionViolation, m.kinematicViolation);
+      if (!m.injected) solve.push_back(m.primarySeconds);
+      if (m.source == wbc::PlanSource::Primary || m.source == wbc::PlanSource::Ddp) {
+        s.plannedFrictionViolation = std::max(s.plannedFrictionViolation, m.frictionViolation);
+        s.plannedKinematicViolation = std::max(s.plannedKinematicViolation, m.kinematicViolation);
+      }
+    }
+  }
+  s.solveMedian = percentile(solve, 0.5), s.solveP99 = percentile(solve, 0.99);
+  s.solveMax = solve.empty() ? 0.0 : *std::max_element(solve.begin(), solve.end());
+  series.flush();
+  writeSummary(s, outDir + "/summary.json", command, error);
+
+  SvgFigure velocities;
+  const std::string title = config.scenario + ", " + s.mpc + (s.fell ? " (fell)" : "");
+  auto panel = [&](const char* name, const char* unit, const std::vector<double>& y, const std::vector<double>& ref) {
+    auto& p = velocities.addPanel(std::string(name) + " — " + title, "walking time (s)", unit);
+    p.series.push_back({"Bullet (ground truth)", "#1f77b4", t, y});
+    p.series.push_back({"reference", "#d62728", t, ref, true});
+  };
+  panel("forward velocity", "m/s", vx, rvx);
+  panel("lateral velocity", "m/s", vy, rvy);
+  panel("yaw rate", "rad/s", wz, rwz);
+  velocities.write(outDir + "/velocities.svg");
+  SvgFigure top(700, 600);
+  auto& p = top.addPanel("top view — " + title, "x (m)", "y (m)");
+  p.equalAspect = true;
+  p.series.push_back({"base", "#1f77b4", px, py});
+  top.write(outDir + "/top_view.svg");
+  if (!error.empty()) throw std::runtime_error(error + " (the run folder " + outDir + " holds what was written)");
+  return s;
+}
+
+}  // namespace experiments

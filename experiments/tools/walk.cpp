@@ -1,0 +1,52 @@
+// The main job: a closed-loop walk of the Solo-12 in Bullet, written to a run folder.
+//   solo12_walk [--config FILE.yaml] [--scenario forward|s-curve|stand] [--variant linear|nonlinear|footsteps]
+//               [--solver ddp|ipopt] [--out DIR]
+// Command-line choices override the config file (defaults: experiments/configs/walk.yaml).
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "experiments/walk.hpp"
+
+int main(int argc, char** argv) {
+  std::string configPath = std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/walk.yaml", scenario, variant, solver, out;
+  std::string command;
+  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    std::string* target = a == "--config" ? &configPath : a == "--scenario" ? &scenario : a == "--variant" ? &variant
+                        : a == "--solver" ? &solver : a == "--out" ? &out : nullptr;
+    if (!target || i + 1 >= argc) {
+      std::fprintf(stderr,
+                   "usage: %s [--config FILE] [--scenario NAME] [--variant NAME] [--solver ddp|ipopt] [--out DIR]\n"
+                   "(unknown or incomplete argument '%s')\n",
+                   argv[0], a.c_str());
+      return 2;
+    }
+    *target = argv[++i];
+  }
+  try {
+    auto config = robot::config::load<experiments::WalkConfig>(configPath);
+    if (!scenario.empty()) config.scenario = scenario;
+    if (!variant.empty()) config.controller.variant = variant;
+    if (!solver.empty()) config.controller.solver = solver;
+    if (out.empty()) out = "runs/walk-" + config.scenario + "-" + config.controller.variant + "-" + config.controller.solver;
+    std::printf("walking '%s' with the %s-%s MPC (%s mode); run folder %s\n", config.scenario.c_str(),
+                config.controller.variant.c_str(), config.controller.solver.c_str(), config.controller.mpcMode.c_str(),
+                out.c_str());
+    const auto s = experiments::runWalk(config, out, command, [](const std::string& line) {
+      std::printf("  %s\n", line.c_str());
+      std::fflush(stdout);
+    });
+    std::printf("%s: %s, hold phase %.1f–%.1f s: forward RMS %.3f m/s, oscillation ±%.3f m/s; peak torque %.2f N·m;\n"
+                "MPC median %.2f ms, p99 %.2f ms; fallbacks: %d DDP, %d shifted; %.1fx real time\n"
+                "wrote %s/{config.yaml,timeseries.csv,mpc.csv,summary.json,velocities.svg,top_view.svg}\n",
+                s.mpc.c_str(), s.fell ? "FELL" : "walked", s.holdStart, s.holdEnd, s.rmsForward, s.oscillationForward,
+                s.peakTorque, 1e3 * s.solveMedian, 1e3 * s.solveP99, s.stats.ddpFallbacks, s.stats.shiftedFallbacks,
+                s.realTimeFactor, out.c_str());
+    return s.fell ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

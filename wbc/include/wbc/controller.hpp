@@ -1,0 +1,177 @@
+#pragma once
+// The paper's Fig. 2 around the robot interface: estimator → gait → footstep planner → centroidal MPC
+// (every dt_mpc) → swing-foot trajectories → whole-body control → joint command, at the control rate,
+// with the start-up, the safety checks and the fallback chain of the hardware runs.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ocp/ddp.hpp"
+#include "ocp/ipopt_mpc.hpp"
+#include "robot/estimator.hpp"
+#include "wbc/swing.hpp"
+#include "wbc/whole_body.hpp"
+
+namespace wbc {
+
+/// Leave walking for the damping mode when a joint leaves [lower, upper] (per leg HAA, HFE, KFE), a
+/// joint speed exceeds max_velocity, or |τ_ff| exceeds max_feed_forward.
+struct SafetyConfig {
+  Vector3 lower = Vector3(-1.0, -0.3, -2.5);  ///< rad (for q_init = [0, 0.9, −1.64])
+  Vector3 upper = Vector3(1.0, 2.0, -0.05);
+  double maxVelocity = 55.0;       ///< rad/s
+  double maxFeedForward = 8.0;     ///< N·m
+  double dampingKd = 0.1;          ///< N·m·s/rad of the damping mode (Kp = 0, no feed-forward)
+
+  template <class V>
+  void fields(V& v) {
+    v("lower", lower);
+    v("upper", upper);
+    v("max_velocity", maxVelocity);
+    v("max_feed_forward", maxFeedForward);
+    v("damping_kd", dampingKd);
+  }
+  void validate() const {
+    robot::config::require((lower.array() < upper.array()).all(), "lower", "below upper for every joint");
+    robot::config::require(maxVelocity > 0.0, "max_velocity", maxVelocity, "> 0");
+    robot::config::require(maxFeedForward > 0.0, "max_feed_forward", maxFeedForward, "> 0");
+    robot::config::require(dampingKd >= 0.0, "damping_kd", dampingKd, ">= 0");
+  }
+};
+
+/// Makes a fraction of the primary MPC solves fail ("fail": not solved, status "injected failure") or
+/// run late ("late": solved, then held past the budget), drawn from a seeded generator.
+struct FaultConfig {
+  double fraction = 0.0;
+  std::string mode = "fail";
+  int seed = 1;
+
+  template <class V>
+  void fields(V& v) {
+    v("fraction", fraction);
+    v("mode", mode);
+    v("seed", seed);
+  }
+  void validate() const {
+    robot::config::require(fraction >= 0.0 && fraction <= 1.0, "fraction", fraction, "in [0, 1]");
+    robot::config::require(mode == "fail" || mode == "late", "mode", mode, "'fail' or 'late'");
+  }
+};
+
+/// Everything of the controller; defaults in wbc/configs/controller.yaml (kept equal by a test).
+struct ControllerConfig {
+  std::string variant = "footsteps";  ///< linear | nonlinear | footsteps
+  std::string solver = "ddp";         ///< ddp | ipopt
+  std::string mpcMode = "sync";       ///< sync (deterministic) | thread (latest result picked up when ready)
+  bool fallback = true;               ///< Ipopt → DDP → shifted plan → damping; off: the primary alone
+  double mpcBudget = 0.02;            ///< s of wall time: a slower solve is late and rejected
+  std::string gait = "trot";
+  double kp = 3.0, kd = 0.3;          ///< joint PD of the motor boards (N·m/rad, N·m·s/rad)
+  double hold = 0.5;                  ///< s of start-up: PD on q_init, standing torques ramped in
+  double swingApex = 0.05, swingFreeze = 0.04;  ///< m, s
+  WbcConfig wbc;
+  SafetyConfig safety;
+  FaultConfig faults;
+  ocp::OcpConfig ocp;
+  ocp::DdpSettings ddp;
+  ocp::IpoptSettings ipopt;
+  robot::EstimatorConfig estimator;
+
+  template <class V>
+  void fields(V& v) {
+    v("variant", variant);
+    v("solver", solver);
+    v("mpc_mode", mpcMode);
+    v("fallback", fallback);
+    v("mpc_budget", mpcBudget);
+    v("gait", gait);
+    v("kp", kp);
+    v("kd", kd);
+    v("hold", hold);
+    v("swing_apex", swingApex);
+    v("swing_freeze", swingFreeze);
+    v("wbc", wbc);
+    v("safety", safety);
+    v("faults", faults);
+    v("ocp", ocp);
+    v("ddp", ddp);
+    v("ipopt", ipopt);
+    v("estimator", estimator);
+  }
+  void validate() const;
+};
+
+enum class Mode { Hold, Walk, Damping };
+const char* toString(Mode m);
+
+/// Which link of the fallback chain produced the plan of an MPC update.
+enum class PlanSource { Primary, Ddp, Shifted, None };
+const char* toString(PlanSource s);
+
+/// One MPC update (50 Hz), for the solver log.
+struct MpcRecord {
+  double time = 0.0;           ///< controller time of the request (s)
+  PlanSource source = PlanSource::None;
+  const char* primaryStatus = "";
+  bool primaryOk = false, primaryLate = false, injected = false;
+  int iterations = 0;          ///< of the plan used (0 for shifted)
+  double primarySeconds = 0.0, backupSeconds = 0.0;  ///< wall time
+  double frictionViolation = 0.0, kinematicViolation = 0.0;  ///< of the plan used (N, m²)
+};
+
+/// One control tick, for the time series.
+struct TickRecord {
+  double time = 0.0, walkTime = 0.0;  ///< since start / since walking started (the scenario's clock)
+  Mode mode = Mode::Hold;
+  ocp::Twist2d reference;
+  robot::BaseEstimate estimate;
+  Contacts contacts{};
+  int planAge = -1;                 ///< nodes since the plan in use was requested (−1: none)
+  FootVectors mpcForces{}, forces{}, compensation{};
+  FootVectors feet{}, feetTarget{};  ///< foot positions from the estimate and swing targets (stance: the foot), W
+  robot::JointCommand command;
+  QpStatus qpStatus = QpStatus::Optimal;
+};
+
+/// Counters over a run.
+struct ControllerStats {
+  int mpcUpdates = 0, primaryFailures = 0, lateSolves = 0, injectedFaults = 0;
+  int ddpFallbacks = 0, shiftedFallbacks = 0, planExhausted = 0, skippedUpdates = 0;  ///< skipped: worker busy
+  int qpFailures = 0;
+  std::string dampingReason;  ///< why the damping mode was entered ("" if never)
+};
+
+/// The walking controller. Call step() once per control period with the robot; walking time 0 is the
+/// end of the start-up hold, and the velocity reference is profile.at(walking time). Frames: the
+/// estimator's odometry frame W is the MPC frame (re-read at every update, no absolute position used)
+/// and the WBC's world; the MPC state is the CoM's. The MPC runs every dt_mpc = ocp.dt of walking time.
+class Controller {
+ public:
+  Controller(const robot::Model& model, const ControllerConfig& config, ocp::VelocityProfile profile);
+  ~Controller();
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  /// One tick: read the sensors, compute, send the command.
+  void step(robot::RobotInterface& robot);
+  const TickRecord& record() const { return record_; }
+  const std::vector<MpcRecord>& mpcLog() const { return mpcLog_; }
+  const ControllerStats& stats() const { return stats_; }
+  Mode mode() const { return record_.mode; }
+  const ControllerConfig& config() const { return config_; }
+  /// The MPC's name, e.g. "footsteps-ipopt".
+  std::string mpcName() const;
+
+ private:
+  struct Impl;
+  void account(const MpcRecord& rec);  // stats and log of a finished MPC update
+
+  ControllerConfig config_;
+  std::unique_ptr<Impl> impl_;
+  TickRecord record_;
+  std::vector<MpcRecord> mpcLog_;
+  ControllerStats stats_;
+};
+
+}  // namespace wbc

@@ -1,0 +1,132 @@
+#pragma once
+// The paper's whole-body control (§III): inverse kinematics on four tasks, a QP that makes the MPC's
+// contact forces consistent with the floating-base dynamics, and the compensation term f_comp (eq. 9).
+#include <array>
+
+#include "ocp/reference.hpp"
+#include "robot/algorithms.hpp"
+#include "robot/config.hpp"
+#include "robot/interface.hpp"
+#include "wbc/qp.hpp"
+
+namespace wbc {
+
+using robot::Vector3;
+using robot::Vector6;
+using FootVectors = std::array<Vector3, 4>;
+using Contacts = std::array<bool, 4>;
+
+struct WbcConfig {
+  double kp = 10.0;            ///< task position gain (1/s²)
+  double kd = 6.3;             ///< task velocity gain (1/s), 2√Kp
+  double damping = 1e-6;       ///< λ² of the damped pseudo-inverse Jᵀ (J Jᵀ + λ² I)⁻¹
+  double baseWeight = 0.1;     ///< Q1 on δq̈ (the base)
+  double forceWeight = 10.0;   ///< Q2 on δf
+  double mu = 0.9;             ///< friction pyramid of the QP
+  double fzMax = 35.0;         ///< N
+  bool compensation = true;    ///< add f_comp (eq. 9) to the MPC forces
+
+  template <class V>
+  void fields(V& v) {
+    v("kp", kp);
+    v("kd", kd);
+    v("damping", damping);
+    v("base_weight", baseWeight);
+    v("force_weight", forceWeight);
+    v("mu", mu);
+    v("fz_max", fzMax);
+    v("compensation", compensation);
+  }
+  void validate() const {
+    using robot::config::require;
+    require(kp >= 0.0, "kp", kp, ">= 0");
+    require(kd >= 0.0, "kd", kd, ">= 0");
+    require(damping > 0.0, "damping", damping, "> 0");
+    require(baseWeight > 0.0, "base_weight", baseWeight, "> 0");
+    require(forceWeight > 0.0, "force_weight", forceWeight, "> 0");
+    require(mu > 0.0, "mu", mu, "> 0");
+    require(fzMax > 0.0, "fz_max", fzMax, "> 0");
+  }
+};
+
+/// What the WBC is given each tick. World frame W: the estimator's odometry frame (gravity-aligned,
+/// the base position integrated from the estimated velocity; only positions relative to the base over
+/// one swing matter, so its drift is harmless). Feet order FL, FR, HL, HR.
+struct WbcInput {
+  Contacts contacts{};       ///< stance flags
+  FootVectors forces{};      ///< f_MPC of stance feet, W axes (N)
+  FootVectors feetPosition{}, feetVelocity{}, feetAcceleration{};  ///< swing-foot targets in W (stance: ignored)
+  ocp::Twist2d reference;    ///< v*: forward, lateral in the base heading frame, yaw rate
+};
+
+/// What it sends: the joint targets and feed-forward torques, and the quantities behind them.
+struct WbcOutput {
+  robot::JointVector q = robot::JointVector::Zero();    ///< q* (rad)
+  robot::JointVector v = robot::JointVector::Zero();    ///< v* (rad/s)
+  robot::JointVector tau = robot::JointVector::Zero();  ///< τ_ff (N·m)
+  Eigen::Matrix<double, 18, 1> ddq = Eigen::Matrix<double, 18, 1>::Zero();  ///< q̈_IK + [δq̈; 0]
+  FootVectors forces{};       ///< f_MPC + f_comp + δf, W axes (N)
+  FootVectors compensation{}; ///< f_comp
+  QpStatus qpStatus = QpStatus::Optimal;
+  int qpIterations = 0;
+};
+
+/// Inverse kinematics (eq. 1–5) then the QP (eq. 6–8). Configuration q = [base position in W, R_WB as
+/// a quaternion, joints]; velocity v = [base linear and angular velocity in the base frame, joint rates].
+///
+/// IK, 18 task rows, all weight 1, stacked Jacobian J (18 × 18) and drift J̇v:
+///   (1) base linear velocity in W (3), to the horizontal reference (v*_x, v*_y, 0): ẍ = Kd (v* − v)
+///       (with the horizontal components alone the base height rate is left to the pseudo-inverse's
+///       minimum norm, which moves the base up and down with the stance legs)
+///   (2) base angular velocity in W (3): ẍ_xy = −Kp φ_xy − Kd ω_xy (φ the tilt as a rotation vector),
+///       ẍ_z = Kd (ω*_z − ω_z)
+///   (3) swing feet relative to the base, W axes (3 each): ẍ = Kp (p_des − p) + Kd (ṗ_des − ṗ) + p̈_des
+///   (4) stance feet in W (3 each): ẍ = −Kd ṗ (no world position: none is observed)
+///   q̈_IK = J† (ẍ − J̇v), J† = Jᵀ (J Jᵀ + λ² I)⁻¹; joint targets v* = [J† ẋ_des]_a and q* = q_a + δq:
+///   for stance legs δq = [J† e]_a with e the tilt error (the stance legs level the body), for swing legs
+///   δq = J_leg† (p_des − p) with the leg's own joints (the stacked solution would count on a base
+///   rotation that the unactuated base does not make).
+/// QP over δq̈ (6) and δf (3 per stance foot): min δq̈ᵀ Q1 δq̈ + δfᵀ Q2 δf subject to the base rows of
+///   M q̈ + b = J_cᵀ f with f = f_MPC + f_comp + δf, and f in the pyramid |f_x|, |f_y| ≤ μ f_z,
+///   0 ≤ f_z ≤ fz_max. f_comp = (J_c,uᵀ)† (C_u + M_ua q̈_IK,a), C = b − g. τ_ff = the actuated rows,
+///   M_a q̈ + b_a − J_c,aᵀ f. Allocation-free after construction.
+class WholeBodyController {
+ public:
+  WholeBodyController(const robot::Model& model, const WbcConfig& config);
+  const WbcOutput& update(const Eigen::Ref<const robot::ConfigVector>& q, const Eigen::Ref<const robot::TangentVector>& v,
+                          const WbcInput& input);
+  const WbcOutput& output() const { return out_; }
+  const WbcConfig& config() const { return config_; }
+  /// Foot positions and velocities in W at the last update (from q, v).
+  const FootVectors& feetPosition() const { return footPos_; }
+
+ private:
+  void inverseKinematics(const Eigen::Ref<const robot::ConfigVector>& q, const Eigen::Ref<const robot::TangentVector>& v,
+                         const WbcInput& in);
+  void solveQp(const Eigen::Ref<const robot::ConfigVector>& q, const Eigen::Ref<const robot::TangentVector>& v,
+               const WbcInput& in);
+
+  const robot::Model& model_;
+  WbcConfig config_;
+  robot::Data data_;
+  std::array<int, 4> feet_;
+  robot::Matrix6X Jframe_;
+  std::array<Eigen::Matrix<double, 3, 18>, 4> Jfoot_{};  // linear, LOCAL_WORLD_ALIGNED
+  FootVectors footPos_{}, footVel_{}, footDrift_{};
+  Eigen::Matrix<double, 18, 18> J_;
+  Eigen::Matrix<double, 18, 1> acc_, vel_;
+  Eigen::LDLT<Eigen::Matrix<double, 18, 18>> ldlt_;
+  Eigen::Matrix<double, 18, 1> ddqIk_;
+  // stance feet and their stacked quantities (3 nc rows)
+  std::array<int, 4> stance_{};
+  Eigen::Matrix<double, Eigen::Dynamic, 18, 0, 12, 18> Jc_;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1> f0_, fcomp_, fTotal_;
+  QpSolver qp_;
+  QpMatrix G_;
+  QpVector g_;
+  QpConstraints E_, C_;
+  QpBounds e_, c_;
+  WbcOutput out_;
+};
+
+}  // namespace wbc

@@ -1,0 +1,414 @@
+#include "wbc/controller.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "robot/solo12.hpp"
+
+namespace wbc {
+
+using Clock = std::chrono::steady_clock;
+using robot::JointCommand;
+using robot::JointVector;
+
+const char* toString(Mode m) {
+  switch (m) {
+    case Mode::Hold: return "hold";
+    case Mode::Walk: return "walk";
+    case Mode::Damping: return "damping";
+  }
+  return "?";
+}
+
+const char* toString(PlanSource s) {
+  switch (s) {
+    case PlanSource::Primary: return "primary";
+    case PlanSource::Ddp: return "ddp";
+    case PlanSource::Shifted: return "shifted";
+    case PlanSource::None: return "none";
+  }
+  return "?";
+}
+
+void ControllerConfig::validate() const {
+  using robot::config::require;
+  (void)ocp::parseVariant(variant);
+  (void)ocp::parseGait(gait);
+  require(solver == "ddp" || solver == "ipopt", "solver", solver, "'ddp' or 'ipopt'");
+  require(mpcMode == "sync" || mpcMode == "thread", "mpc_mode", mpcMode, "'sync' or 'thread'");
+  require(mpcBudget > 0.0, "mpc_budget", mpcBudget, "> 0 s");
+  require(kp >= 0.0, "kp", kp, ">= 0");
+  require(kd >= 0.0, "kd", kd, ">= 0");
+  require(hold >= 0.0, "hold", hold, ">= 0 s");
+  require(swingApex >= 0.0, "swing_apex", swingApex, ">= 0 m");
+  require(swingFreeze >= 0.0, "swing_freeze", swingFreeze, ">= 0 s");
+  wbc.validate();
+  safety.validate();
+  faults.validate();
+  ocp.validate();
+  ddp.validate();
+  ipopt.validate();
+  estimator.validate();
+  const double ticks = ocp.dt / estimator.dt;
+  require(std::abs(ticks - std::round(ticks)) < 1e-9 && ticks >= 1.0, "ocp.dt", ocp.dt,
+          "a whole multiple of the control period estimator.dt");
+}
+
+namespace {
+
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+bool finite(const robot::SensorData& s) {
+  return s.q.allFinite() && s.v.allFinite() && s.gyro.allFinite() && s.accelerometer.allFinite() &&
+         s.imuOrientation.coeffs().allFinite();
+}
+
+}  // namespace
+
+struct Controller::Impl {
+  Impl(const robot::Model& m, const ControllerConfig& c, ocp::VelocityProfile p)
+      : model(m),
+        config(c),
+        profile(std::move(p)),
+        constants(ocp::RobotConstants::fromModel(m, robot::solo12::qInit())),
+        formulation(c.ocp, constants, ocp::parseVariant(c.variant)),
+        gait(ocp::parseGait(c.gait), c.ocp.horizon),
+        estimator(m, c.estimator),
+        wbc(m, c.wbc),
+        data(m),
+        feet(robot::solo12::footFrameIds(m)),
+        swing{SwingTrajectory(c.swingApex, c.swingFreeze), SwingTrajectory(c.swingApex, c.swingFreeze),
+              SwingTrajectory(c.swingApex, c.swingFreeze), SwingTrajectory(c.swingApex, c.swingFreeze)},
+        qInit(robot::solo12::qInit()),
+        standingTau(robot::solo12::standingTorques(m, robot::solo12::qInit())),
+        rng(static_cast<unsigned>(c.faults.seed)) {
+    dtControl = c.estimator.dt;
+    ticksPerNode = static_cast<int>(std::lround(c.ocp.dt / dtControl));
+    holdTicks = static_cast<long>(std::lround(c.hold / dtControl));
+    nominalHeight = robot::solo12::standingConfiguration(m, qInit)[2] + constants.comInBase.z();
+    if (c.solver == "ipopt") {
+      primary = std::make_unique<ocp::IpoptMpc>(formulation, c.ipopt);
+      if (c.fallback) backup = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
+    } else {
+      primary = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
+    }
+    velocityRing.assign(static_cast<std::size_t>(gait.nodesPerPeriod() * ticksPerNode), Vector3::Zero());
+    if (c.mpcMode == "thread") worker = std::thread([this] { work(); });
+  }
+
+  ~Impl() {
+    if (worker.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        stop = true;
+      }
+      cv.notify_all();
+      worker.join();
+    }
+  }
+
+  /// The fallback chain on one request: primary; if it fails or is late, the DDP backup (solved on every
+  /// update, so it stays warm); the caller shifts the previous plan when both fail (source None).
+  void solveChain(const ocp::MpcInput& in, const ocp::GaitSchedule& g, ocp::MpcSolution& out, MpcRecord& rec) {
+    rec.injected = config.faults.fraction > 0.0 && uniform(rng) < config.faults.fraction;
+    const bool injectFailure = rec.injected && config.faults.mode == "fail";
+    const auto t0 = Clock::now();
+    const ocp::MpcSolution* s = nullptr;
+    if (injectFailure) {
+      rec.primaryStatus = "injected failure";
+      primary->reset();  // its warm start would be a node behind
+    } else {
+      s = &primary->update(in, g);
+      if (rec.injected) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(1.25 * config.mpcBudget));
+      rec.primaryStatus = s->status;
+    }
+    rec.primarySeconds = seconds(t0, Clock::now());
+    rec.primaryLate = rec.primarySeconds > config.mpcBudget;
+    rec.primaryOk = s && s->ok && !rec.primaryLate;
+    rec.source = PlanSource::None;
+    if (rec.primaryOk) {
+      out = *s;
+      rec.source = PlanSource::Primary;
+    }
+    if (backup) {
+      const auto t1 = Clock::now();
+      const ocp::MpcSolution& b = backup->update(in, g);
+      rec.backupSeconds = seconds(t1, Clock::now());
+      if (!rec.primaryOk && b.ok) {
+        out = b;
+        rec.source = PlanSource::Ddp;
+      }
+    }
+    if (rec.source != PlanSource::None) {
+      rec.iterations = out.iterations;
+      rec.frictionViolation = ocp::frictionViolation(formulation, out);
+      rec.kinematicViolation = ocp::kinematicViolation(formulation, out);
+    }
+  }
+
+  void work() {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      cv.wait(lock, [this] { return stop || jobPending; });
+      if (stop) return;
+      jobPending = false;
+      lock.unlock();
+      MpcRecord rec;
+      rec.time = jobTime;
+      solveChain(jobInput, jobGait, workSolution, rec);
+      lock.lock();
+      resultRecord = rec;
+      resultNode = jobNode;
+      std::swap(result, workSolution);
+      resultReady = true;
+      busy = false;
+      cv.notify_all();
+    }
+  }
+
+  const robot::Model& model;
+  const ControllerConfig& config;
+  ocp::VelocityProfile profile;
+  ocp::RobotConstants constants;
+  ocp::CentroidalFormulation formulation;
+  ocp::GaitSchedule gait;
+  robot::Estimator estimator;
+  WholeBodyController wbc;
+  robot::Data data;
+  std::array<int, 4> feet;
+  std::array<SwingTrajectory, 4> swing;
+  JointVector qInit, standingTau;
+  std::mt19937 rng;
+  std::uniform_real_distribution<double> uniform{0.0, 1.0};
+  std::unique_ptr<ocp::CentroidalMpc> primary, backup;
+
+  double dtControl = 0.001, nominalHeight = 0.0;
+  int ticksPerNode = 20;
+  long holdTicks = 0, tick = 0;
+  int node = -1;
+  Contacts previousContacts{true, true, true, true};
+  std::vector<Vector3> velocityRing;
+  std::size_t ringPos = 0, ringCount = 0;
+  Vector3 velocitySum = Vector3::Zero();
+
+  ocp::MpcInput input;
+  ocp::MpcSolution plan, scratch;
+  int planNode = -1;
+  WbcInput wbcInput;
+
+  // the MPC thread (mpc_mode: thread)
+  std::thread worker;
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool stop = false, jobPending = false, busy = false, resultReady = false;
+  ocp::MpcInput jobInput;
+  ocp::GaitSchedule jobGait{ocp::GaitType::Trot};
+  int jobNode = 0, resultNode = 0;
+  double jobTime = 0.0;
+  ocp::MpcSolution result, workSolution;
+  MpcRecord resultRecord;
+};
+
+Controller::Controller(const robot::Model& model, const ControllerConfig& config, ocp::VelocityProfile profile)
+    : config_(config) {
+  config_.validate();
+  impl_ = std::make_unique<Impl>(model, config_, std::move(profile));
+  mpcLog_.reserve(static_cast<std::size_t>((config_.hold + impl_->profile.duration()) / config_.ocp.dt) + 16);
+}
+
+Controller::~Controller() = default;
+
+std::string Controller::mpcName() const { return impl_->primary->name(); }
+
+void Controller::step(robot::RobotInterface& robotInterface) {
+  Impl& m = *impl_;
+  if (m.tick == 0 && std::abs(robotInterface.controlPeriod() - m.dtControl) > 1e-12) {
+    throw std::invalid_argument("Controller: the robot's control period " + std::to_string(robotInterface.controlPeriod()) +
+                                " s differs from estimator.dt = " + std::to_string(m.dtControl) + " s");
+  }
+  const robot::SensorData& sensors = robotInterface.read();
+  TickRecord& r = record_;
+  r.time = static_cast<double>(m.tick) * m.dtControl;
+  const long walkTick = m.tick - m.holdTicks;
+  r.walkTime = static_cast<double>(walkTick) * m.dtControl;
+  auto enterDamping = [&](const std::string& why) {
+    if (r.mode != Mode::Damping) stats_.dampingReason = why;
+    r.mode = Mode::Damping;
+  };
+  if (!finite(sensors)) enterDamping("non-finite sensor reading");
+  if (r.mode != Mode::Damping) r.mode = walkTick < 0 ? Mode::Hold : Mode::Walk;
+
+  // gait: a new node every dt_mpc of walking time
+  const bool newNode = r.mode == Mode::Walk && walkTick % m.ticksPerNode == 0;
+  if (newNode) {
+    m.node = static_cast<int>(walkTick / m.ticksPerNode);
+    if (m.node > 0) m.gait.roll();
+  }
+  r.contacts = r.mode == Mode::Walk ? m.gait.at(0) : Contacts{true, true, true, true};
+
+  // estimator (contacts from the gait) and the kinematics of the estimate
+  if (m.tick == 0) m.estimator.reset(sensors, r.contacts);
+  if (r.mode != Mode::Damping) r.estimate = m.estimator.update(sensors, r.contacts);
+  const robot::BaseEstimate& est = r.estimate;
+  if (!est.q.allFinite() || !est.v.allFinite()) enterDamping("non-finite state estimate");
+
+  // safety on the measured joints
+  for (int j = 0; j < 12 && r.mode != Mode::Damping; ++j) {
+    const int k = j % 3;
+    if (sensors.q[j] < config_.safety.lower[k] || sensors.q[j] > config_.safety.upper[k]) {
+      enterDamping("joint " + std::to_string(j) + " at " + std::to_string(sensors.q[j]) + " rad, outside its safety range");
+    } else if (std::abs(sensors.v[j]) > config_.safety.maxVelocity) {
+      enterDamping("joint " + std::to_string(j) + " at " + std::to_string(sensors.v[j]) + " rad/s");
+    }
+  }
+
+  if (r.mode != Mode::Damping) {
+    // CoM state and feet in the odometry frame
+    const robot::Matrix3 R = est.orientation.toRotationMatrix();
+    const robot::Matrix3X& Jcom = robot::jacobianCenterOfMass(m.model, m.data, est.q);
+    const Vector3 com = m.data.com, vcom = Jcom * est.v;
+    robot::forwardKinematics(m.model, m.data, est.q);
+    FootVectors feetNow;
+    for (int i = 0; i < 4; ++i) feetNow[i] = m.data.oMf[m.feet[i]].p;
+    // velocity averaged over one gait period, for the footstep heuristic
+    m.velocitySum += vcom - m.velocityRing[m.ringPos];
+    m.velocityRing[m.ringPos] = vcom;
+    m.ringPos = (m.ringPos + 1) % m.velocityRing.size();
+    m.ringCount = std::min(m.ringCount + 1, m.velocityRing.size());
+    r.reference = m.profile.at(std::max(0.0, r.walkTime));
+
+    if (newNode) {
+      ocp::MpcInput& in = m.input;
+      in.x0 << com, est.rpy, vcom, R * est.angularVelocity;
+      in.feet = feetNow;
+      in.velocity = m.velocitySum / static_cast<double>(m.ringCount);
+      in.velocity.z() = 0.0;
+      in.reference = r.reference;
+      in.height = m.nominalHeight;
+      ++stats_.mpcUpdates;
+      if (config_.mpcMode == "sync") {
+        MpcRecord rec;
+        rec.time = r.time;
+        m.solveChain(in, m.gait, m.scratch, rec);
+        if (rec.source != PlanSource::None) {
+          std::swap(m.plan, m.scratch);
+          m.planNode = m.node;
+        }
+        account(rec);
+      } else {
+        std::unique_lock<std::mutex> lock(m.mutex);
+        if (m.busy) {
+          ++stats_.skippedUpdates;
+        } else {
+          m.jobInput = in;
+          m.jobGait = m.gait;
+          m.jobNode = m.node;
+          m.jobTime = r.time;
+          m.busy = m.jobPending = true;
+          m.cv.notify_all();
+          if (m.planNode < 0) m.cv.wait(lock, [&m] { return m.resultReady; });  // the first plan is waited for
+        }
+      }
+    }
+    if (config_.mpcMode == "thread") {
+      std::unique_lock<std::mutex> lock(m.mutex);
+      if (m.resultReady) {
+        m.resultReady = false;
+        if (m.resultRecord.source != PlanSource::None) {
+          std::swap(m.plan, m.result);
+          m.planNode = m.resultNode;
+        }
+        const MpcRecord rec = m.resultRecord;
+        lock.unlock();
+        account(rec);
+      }
+    }
+
+    if (r.mode == Mode::Walk) {
+      r.planAge = m.planNode < 0 ? -1 : m.node - m.planNode;
+      if (r.planAge < 0 || r.planAge >= config_.ocp.horizon) {
+        ++stats_.planExhausted;
+        enterDamping("no valid MPC plan for " + std::to_string(config_.ocp.dt * (r.planAge < 0 ? 0 : r.planAge)) + " s");
+      }
+    }
+  }
+
+  JointCommand& cmd = r.command;
+  if (r.mode == Mode::Walk) {
+    const int age = r.planAge;
+    const ocp::FootVectors& planForces = age == 0 ? m.plan.forces : m.plan.forceTrajectory[static_cast<std::size_t>(age)];
+    const int tickInNode = static_cast<int>(walkTick % m.ticksPerNode);
+    WbcInput& in = m.wbcInput;
+    in.contacts = r.contacts;
+    in.reference = r.reference;
+    robot::forwardKinematics(m.model, m.data, est.q);
+    for (int i = 0; i < 4; ++i) {
+      in.forces[i] = r.contacts[i] ? planForces[i] : Vector3::Zero();
+      if (r.contacts[i]) continue;
+      int elapsed = 0;  // swing nodes before this one
+      while (elapsed < m.gait.nodesPerPeriod() && !m.gait.at(m.gait.nodesPerPeriod() - 1 - elapsed)[i]) ++elapsed;
+      const double duration = m.gait.phaseLength(i, 0) * config_.ocp.dt;
+      if (m.previousContacts[i]) m.swing[i].start(m.data.oMf[m.feet[i]].p, duration);
+      // the foothold of the plan at this foot's touchdown (during the swing the plan's state keeps the old one)
+      std::size_t touchdown = static_cast<std::size_t>(age);
+      while (touchdown + 1 < m.plan.contacts.size() && !m.plan.contacts[touchdown][i]) ++touchdown;
+      const Vector3& target = m.plan.footholds[touchdown][i];
+      m.swing[i].update(elapsed * config_.ocp.dt + tickInNode * m.dtControl, target.head<2>());
+      in.feetPosition[i] = m.swing[i].position();
+      in.feetVelocity[i] = m.swing[i].velocity();
+      in.feetAcceleration[i] = m.swing[i].acceleration();
+    }
+    const WbcOutput& out = m.wbc.update(est.q, est.v, in);
+    r.feet = m.wbc.feetPosition();
+    for (int i = 0; i < 4; ++i) r.feetTarget[i] = r.contacts[i] ? r.feet[i] : in.feetPosition[i];
+    if (out.qpStatus != QpStatus::Optimal) ++stats_.qpFailures;
+    r.mpcForces = in.forces;
+    r.forces = out.forces;
+    r.compensation = out.compensation;
+    r.qpStatus = out.qpStatus;
+    cmd.q = out.q;
+    cmd.v = out.v;
+    cmd.tau = out.tau;
+    cmd.kp.setConstant(config_.kp);
+    cmd.kd.setConstant(config_.kd);
+    const double peak = out.tau.cwiseAbs().maxCoeff();
+    if (!(peak <= config_.safety.maxFeedForward)) {
+      enterDamping("feed-forward torque " + std::to_string(peak) + " N·m over the limit");
+    }
+  } else if (r.mode == Mode::Hold) {
+    const double ramp = m.holdTicks > 0 ? std::min(1.0, static_cast<double>(m.tick + 1) / m.holdTicks) : 1.0;
+    cmd.q = m.qInit;
+    cmd.v.setZero();
+    cmd.tau = ramp * m.standingTau;
+    cmd.kp.setConstant(config_.kp);
+    cmd.kd.setConstant(config_.kd);
+    for (auto& f : r.forces) f.setZero();
+  }
+  if (r.mode == Mode::Damping) {
+    cmd = JointCommand::damping(config_.safety.dampingKd);
+    r.planAge = -1;
+  }
+  m.previousContacts = r.contacts;
+  robotInterface.send(cmd);
+  ++m.tick;
+}
+
+void Controller::account(const MpcRecord& rec) {
+  if (!rec.primaryOk) ++stats_.primaryFailures;
+  if (rec.primaryLate) ++stats_.lateSolves;
+  if (rec.injected) ++stats_.injectedFaults;
+  if (rec.source == PlanSource::Ddp) ++stats_.ddpFallbacks;
+  MpcRecord logged = rec;
+  if (rec.source == PlanSource::None && impl_->planNode >= 0) {
+    logged.source = PlanSource::Shifted;
+    ++stats_.shiftedFallbacks;
+  }
+  mpcLog_.push_back(logged);
+}
+
+}  // namespace wbc
