@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# The main job (until the closed-loop walk lands): install, build, print the Solo-12 model summary, plan
-# the forward scenario offline with the hard-constraint NLP (runs/offline-forward-footsteps/), and run
-# every benchmark (the `bench` target: build/bench/*.json).
+# The main job: install, build, then walk the Solo-12 in Bullet through the forward scenario (to 0.8 m/s)
+# with the footstep MPC solved by Ipopt (hard constraints) and by our DDP (penalty form). Each run writes
+# runs/walk-forward-footsteps-<solver>/: config.yaml, timeseries.csv, mpc.csv, summary.json,
+# velocities.svg, top_view.svg. Extra arguments go to solo12_walk (e.g. --scenario s-curve).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 build_dir=${BUILD_DIR:-build}
-"$build_dir"/bin/solo12_model_summary
-"$build_dir"/bin/solo12_offline_trajectory --scenario forward --variant footsteps --out runs/offline-forward-footsteps
-cmake --build "$build_dir" --target bench
-echo "benchmark results: $build_dir/bench/"
+for solver in ipopt ddp; do
+  "$build_dir"/bin/solo12_walk --variant footsteps --solver "$solver" "$@"
+done

@@ -25,4 +25,5 @@ solo_add_layer_tests(sim solo::sim)
 solo_add_layer_tests(ocp solo::ocp solo::sim)  # sim: the CVODE plant for the closed-loop tests
 solo_add_test(ocp ocp/no_malloc_test.cpp ocp_nomalloc)
 solo_add_layer_tests(wbc solo::wbc)
+solo_add_layer_tests(experiments solo::experiments)
 solo_add_test(wbc wbc/no_malloc_test.cpp wbc_nomalloc)

@@ -2,7 +2,9 @@
 #include <benchmark/benchmark.h>
 
 #include "wbc/qp.hpp"
+#include "robot/robot.hpp"
 #include "wbc/swing.hpp"
+#include "wbc/whole_body.hpp"
 
 namespace {
 
@@ -42,5 +44,24 @@ void BM_SwingUpdate(benchmark::State& st) {
 BENCHMARK(BM_SwingUpdate);
 
 }  // namespace
+
+// One WBC tick (IK + QP + compensation) in a trot stance (2 feet) and standing (4 feet), walking velocities.
+void BM_WholeBodyTick(benchmark::State& st) {
+  static const robot::Model model = robot::solo12::loadModel();
+  wbc::WholeBodyController wbc(model, wbc::WbcConfig{});
+  const robot::ConfigVector q = robot::solo12::standingConfiguration(model, robot::solo12::qInit());
+  std::srand(3);
+  const Eigen::VectorXd v = 0.3 * Eigen::VectorXd::Random(18);
+  wbc::WbcInput in;
+  const bool four = st.range(0) == 4;
+  in.contacts = {true, four, four, true};
+  for (int i = 0; i < 4; ++i) {
+    in.forces[i] = in.contacts[i] ? Eigen::Vector3d(1.0, 0.5, 24.5 / st.range(0)) : Eigen::Vector3d::Zero();
+    in.feetPosition[i] = Eigen::Vector3d(i < 2 ? 0.2 : -0.2, i % 2 ? -0.15 : 0.15, 0.04);
+  }
+  in.reference = {0.5, 0.0, 0.2};
+  for (auto _ : st) benchmark::DoNotOptimize(wbc.update(q, v, in).tau);
+}
+BENCHMARK(BM_WholeBodyTick)->Arg(2)->Arg(4)->ArgName("stance_feet");
 
 BENCHMARK_MAIN();

@@ -189,9 +189,43 @@ class Writer {
   YAML::Emitter& out_;
 };
 
+// Validates nested structs first, so that an error names the full key path (e.g. 'controller.wbc.kp').
+class Validator {
+ public:
+  explicit Validator(std::string path) : path_(std::move(path)) {}
+  template <class T>
+  void operator()(const char* key, T& value) {
+    visit(value, join(path_, key));
+  }
+  template <class T>
+  static void visit(T& value, const std::string& path) {
+    if constexpr (HasFields<T>::value) {
+      Validator v(path);
+      value.fields(v);
+      if constexpr (HasValidate<T>::value) {
+        try {
+          value.validate();
+        } catch (const ConfigError& e) {
+          std::string what = e.what();
+          const std::size_t at = what.find("key '");
+          if (!path.empty() && at != std::string::npos) what.insert(at + 5, path + ".");
+          throw ConfigError(what);
+        }
+      }
+    } else if constexpr (IsVector<T>::value) {
+      for (std::size_t i = 0; i < value.size(); ++i) visit(value[i], path + "[" + std::to_string(i) + "]");
+    } else if constexpr (IsMap<T>::value) {
+      for (auto& [key, item] : value) visit(item, join(path, key));
+    }
+  }
+
+ private:
+  std::string path_;
+};
+
 template <class T>
-void validateAll(const T& value) {
-  if constexpr (HasValidate<T>::value) value.validate();
+void validateAll(T& value) {
+  Validator::visit(value, "");
 }
 
 }  // namespace detail

@@ -1,0 +1,33 @@
+# The walking controller (wbc::ControllerConfig). Every key is optional; an unknown key is an error.
+# The sections ocp, ddp, ipopt and estimator take the values of ocp/configs/{default,ddp,ipopt}.yaml and
+# the estimator's defaults when left out.
+variant: footsteps       # linear | nonlinear | footsteps (the paper's Table I)
+solver: ddp              # ddp (penalty form, our FDDP) | ipopt (hard constraints)
+mpc_mode: sync           # sync: solved in the control tick (deterministic) | thread: its own thread, picked up when ready
+fallback: true           # Ipopt → DDP of the same problem → previous plan shifted → damping
+mpc_budget: 0.02         # s of wall time: a slower primary solve is late and its plan rejected
+gait: trot               # trot | walk | pace | bound | static
+kp: 3.0                  # joint PD of the motor boards, N·m/rad
+kd: 0.3                  # N·m·s/rad
+hold: 0.5                # s of start-up: PD on q_init with the standing torques ramped in, then walking
+swing_apex: 0.05         # m
+swing_freeze: 0.04       # s: swing targets frozen at the end of the swing
+wbc:
+  kp: 10.0               # IK task gains (1/s², 1/s): Kd = 2 sqrt(Kp)
+  kd: 6.3
+  damping: 1.0e-6        # λ² of the damped pseudo-inverse
+  base_weight: 0.1       # Q1 on δq̈ (base)
+  force_weight: 10.0     # Q2 on δf
+  mu: 0.9                # friction pyramid of the QP
+  fz_max: 35.0           # N
+  compensation: true     # f_comp of eq. 9
+safety:                  # damping mode (Kp = 0, Kd = damping_kd) outside these
+  lower: [-1.0, -0.3, -2.5]   # rad, per leg HAA, HFE, KFE
+  upper: [1.0, 2.0, -0.05]
+  max_velocity: 55.0     # rad/s
+  max_feed_forward: 8.0  # N·m
+  damping_kd: 0.1        # N·m·s/rad
+faults:                  # fault injection into the primary MPC solves
+  fraction: 0.0          # of the solves
+  mode: fail             # fail (not solved) | late (solved, then held past mpc_budget)
+  seed: 1
