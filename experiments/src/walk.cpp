@@ -103,7 +103,7 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                "  \"walked_s\": %.4f,\n  \"distance_m\": %.4f,\n  \"hold_phase_s\": [%.3f, %.3f],\n"
                "  \"rms_forward_mps\": %.5f,\n  \"rms_lateral_mps\": %.5f,\n  \"rms_yaw_rate_radps\": %.5f,\n"
                "  \"oscillation_forward_mps\": %.5f,\n  \"oscillation_roll_rad\": %.5f,\n  \"oscillation_pitch_rad\": %.5f,\n"
-               "  \"min_height_m\": %.4f,\n  \"peak_torque_Nm\": %.4f,\n  \"peak_feed_forward_Nm\": %.4f,\n"
+               "  \"min_height_m\": %.4f,\n  \"peak_torque_Nm\": %.4f,\n  \"torque_p99_Nm\": %.4f,\n  \"peak_feed_forward_Nm\": %.4f,\n"
                "  \"friction_violation_applied_N\": %.5f,\n  \"friction_violation_planned_N\": %.3g,\n"
                "  \"kinematic_violation_planned_m2\": %.3g,\n"
                "  \"solve_s\": {\"median\": %.6f, \"p99\": %.6f, \"max\": %.6f},\n"
@@ -113,7 +113,7 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                q(s.mpc).c_str(), q(command).c_str(), error.empty() ? "null" : q(error).c_str(), s.fell ? "true" : "false",
                q(s.dampingReason).c_str(), s.walkedSeconds, s.distance, s.holdStart, s.holdEnd, s.rmsForward,
                s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll, s.oscillationPitch, s.minHeight,
-               s.peakTorque, s.peakFeedForward, s.frictionViolation, s.plannedFrictionViolation,
+               s.peakTorque, s.torqueP99, s.peakFeedForward, s.frictionViolation, s.plannedFrictionViolation,
                s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.wallSeconds, s.realTimeFactor,
                st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.ddpFallbacks, st.shiftedFallbacks,
                st.planExhausted, st.skippedUpdates, st.qpFailures);
@@ -156,7 +156,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   writeHeader(series.get());
   const double dt = config.sim.controlPeriod, mu = config.controller.ocp.mu;
   const long ticks = std::lround((config.controller.hold + duration) / dt);
-  std::vector<double> t, vx, vy, wz, rvx, rvy, rwz, px, py, holdVx, holdRoll, holdPitch;
+  std::vector<double> t, vx, vy, wz, rvx, rvy, rwz, px, py, holdVx, holdRoll, holdPitch, tickTorque;
   double sumForward = 0.0, sumLateral = 0.0, sumYaw = 0.0;
   int holdSamples = 0;
   s.minHeight = 1e9;
@@ -197,6 +197,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
         s.minHeight = std::min(s.minHeight, position.z());
         if (r.mode == wbc::Mode::Walk) s.peakFeedForward = std::max(s.peakFeedForward, r.command.tau.cwiseAbs().maxCoeff());
         s.peakTorque = std::max(s.peakTorque, gt.torques.cwiseAbs().maxCoeff());
+        tickTorque.push_back(gt.torques.cwiseAbs().maxCoeff());
         for (int i = 0; i < 4; ++i) {
           const Vector3& fi = gt.footForces[i];
           if (fi.z() <= 0.0) continue;
@@ -248,6 +249,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
     s.oscillationForward = half(holdVx), s.oscillationRoll = half(holdRoll), s.oscillationPitch = half(holdPitch);
   }
   if (s.minHeight > 1e8) s.minHeight = 0.0;
+  s.torqueP99 = percentile(tickTorque, 0.99);
 
   // the solver log
   std::vector<double> solve;

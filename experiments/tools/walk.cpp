@@ -38,11 +38,11 @@ int main(int argc, char** argv) {
       std::printf("  %s\n", line.c_str());
       std::fflush(stdout);
     });
-    std::printf("%s: %s, hold phase %.1f–%.1f s: forward RMS %.3f m/s, oscillation ±%.3f m/s; peak torque %.2f N·m;\n"
+    std::printf("%s: %s, hold phase %.1f–%.1f s: forward RMS %.3f m/s, oscillation ±%.3f m/s; torque p99 %.2f, peak %.2f N·m;\n"
                 "MPC median %.2f ms, p99 %.2f ms; fallbacks: %d DDP, %d shifted; %.1fx real time\n"
                 "wrote %s/{config.yaml,timeseries.csv,mpc.csv,summary.json,velocities.svg,top_view.svg}\n",
                 s.mpc.c_str(), s.fell ? "FELL" : "walked", s.holdStart, s.holdEnd, s.rmsForward, s.oscillationForward,
-                s.peakTorque, 1e3 * s.solveMedian, 1e3 * s.solveP99, s.stats.ddpFallbacks, s.stats.shiftedFallbacks,
+                s.torqueP99, s.peakTorque, 1e3 * s.solveMedian, 1e3 * s.solveP99, s.stats.ddpFallbacks, s.stats.shiftedFallbacks,
                 s.realTimeFactor, out.c_str());
     return s.fell ? 1 : 0;
   } catch (const std::exception& e) {

@@ -9,11 +9,13 @@ options:
   hessian_approximation: exact   # limited-memory does not converge on this problem
   linear_solver: mumps           # the only one Debian's 3.11.9 has
   mumps_mem_percent: 10
+  mumps_pivot_order: 0           # AMD: a cheaper analysis than the automatic choice (redone every solve)
+  fast_step_computation: yes     # no residual check and refinement of each KKT solve: same iterates here
   print_level: 0
   sb: yes
 warm_options:            # added for warm-started solves
   warm_start_init_point: yes
-  mu_init: 1e-6
+  mu_init: 1e-7                  # below tol: a warm start converges without lowering the barrier again
   warm_start_bound_push: 1e-9
   warm_start_bound_frac: 1e-9
   warm_start_slack_bound_push: 1e-9

@@ -22,9 +22,9 @@ std::string runFolder(const std::string& name) {
 
 WalkSummary walk(const WalkConfig& config, const std::string& name) {
   const WalkSummary s = experiments::runWalk(config, runFolder(name));
-  std::printf("%-28s fell %d  rms vx %.3f vy %.3f wz %.3f  osc vx %.3f  peak tau %.2f  friction plan %.2g applied %.2f N  "
+  std::printf("%-28s fell %d  rms vx %.3f vy %.3f wz %.3f  osc vx %.3f  tau p99 %.2f peak %.2f  friction plan %.2g applied %.2f N  "
               "solve median %.2f ms  primary fails %d / %d  ddp %d shifted %d\n",
-              name.c_str(), s.fell, s.rmsForward, s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.peakTorque,
+              name.c_str(), s.fell, s.rmsForward, s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.torqueP99, s.peakTorque,
               s.plannedFrictionViolation, s.frictionViolation, 1e3 * s.solveMedian, s.stats.primaryFailures,
               s.stats.mpcUpdates, s.stats.ddpFallbacks, s.stats.shiftedFallbacks);
   return s;
@@ -59,9 +59,9 @@ INSTANTIATE_TEST_SUITE_P(ClosedLoop, SixMpcs,
                          ::testing::Combine(::testing::Values("forward", "s-curve"),
                                             ::testing::Values("linear", "nonlinear", "footsteps"),
                                             ::testing::Values("ddp", "ipopt")),
-                         [](const auto& info) {
-                           std::string n = std::get<0>(info.param) + "_" + std::get<1>(info.param) + "_" +
-                                           std::get<2>(info.param);
+                         [](const auto& p) {
+                           std::string n = std::get<0>(p.param) + "_" + std::get<1>(p.param) + "_" +
+                                           std::get<2>(p.param);
                            for (char& c : n) c = c == '-' ? '_' : c;
                            return n;
                          });

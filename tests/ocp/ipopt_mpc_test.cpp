@@ -139,7 +139,7 @@ TEST(IpoptMpc, InfeasibleRequestsEndWithAClearStatus) {
     config.kinematicLimit = 0.1;  // the feet cannot be reached from the base height at all
     const CentroidalFormulation f(config, soloConstants(), Variant::Footsteps);
     IpoptSettings s;
-    s.deadline = 0.5;
+    s.deadline = s.coldDeadline = 0.5;
     IpoptMpc mpc(f, s);
     const MpcSolution& sol = mpc.update(standingInput({}), gait);
     std::printf("kinematic limit 0.1 m: status '%s' after %d iterations, %.3f s\n", sol.status, sol.iterations, sol.solveSeconds);
@@ -151,7 +151,7 @@ TEST(IpoptMpc, InfeasibleRequestsEndWithAClearStatus) {
     config.fzMax = 10.0;  // below m g / 2 on a trot: the robot cannot be carried, it must sink
     const CentroidalFormulation f(config, soloConstants(), Variant::Nonlinear);
     IpoptSettings s;
-    s.deadline = 0.5;
+    s.deadline = s.coldDeadline = 0.5;
     IpoptMpc mpc(f, s);
     const MpcSolution& sol = mpc.update(standingInput({}), gait);
     std::printf("f_max 10 N on a trot: status '%s', %.3f s, predicted height change %.3f m over the horizon\n",
@@ -167,12 +167,22 @@ TEST(IpoptMpc, InfeasibleRequestsEndWithAClearStatus) {
 TEST(IpoptMpc, TheDeadlineIsHonouredAndReported) {
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
   IpoptSettings s;
-  s.deadline = 0.001;
+  s.coldDeadline = 0.001;  // the first solve is cold
   IpoptMpc mpc(f, s);
   const MpcSolution& sol = mpc.update(standingInput({0.4, 0.0, 0.0}), GaitSchedule(GaitType::Trot));
   // (a cold footstep solve needs ~11 iterations of ~1.5 ms: it cannot finish within 1 ms)
   EXPECT_FALSE(sol.ok);
   EXPECT_STREQ(sol.status, "deadline");
+  // with the default cold deadline it finishes, and the warm-started deadline then applies
+  IpoptSettings warm;
+  warm.deadline = 0.001;
+  IpoptMpc mpc2(f, warm);
+  GaitSchedule gait(GaitType::Trot);
+  EXPECT_TRUE(mpc2.update(standingInput({0.4, 0.0, 0.0}), gait).ok);
+  gait.roll();
+  const MpcSolution& late = mpc2.update(standingInput({0.6, 0.0, 0.0}), gait);
+  EXPECT_STREQ(late.status, late.ok ? "success" : "deadline");
+  EXPECT_LT(late.solveSeconds, 0.01);
 }
 
 TEST(IpoptMpc, ConcurrentSolvesAreSerialisedNotCrashed) {

@@ -48,6 +48,7 @@ struct WalkSummary {
   double oscillationRoll = 0.0, oscillationPitch = 0.0;  ///< half peak-to-peak in the hold phase (rad)
   double minHeight = 0.0;           ///< lowest base height while walking (m)
   double peakTorque = 0.0, peakFeedForward = 0.0;  ///< |τ| applied, |τ_ff| commanded (N·m)
+  double torqueP99 = 0.0;           ///< 99th percentile over the walking ticks of max |τ| (peaks without the impacts)
   double frictionViolation = 0.0;   ///< largest (|f_t| − μ f_n)⁺ of the applied (Bullet) foot forces, μ of the MPC (N)
   double plannedFrictionViolation = 0.0, plannedKinematicViolation = 0.0;  ///< of the MPC plans used (N, m²)
   double solveMedian = 0.0, solveP99 = 0.0, solveMax = 0.0;  ///< primary solver wall time per update (s)

@@ -25,10 +25,11 @@ struct IpoptSettings {
   bool warmStart = true;    ///< start from the previous solution shifted, primal and dual
   std::map<std::string, std::string> options = {
       {"tol", "1e-6"}, {"max_iter", "100"}, {"mu_strategy", "monotone"}, {"hessian_approximation", "exact"},
-      {"linear_solver", "mumps"}, {"print_level", "0"}, {"sb", "yes"}, {"mumps_mem_percent", "10"}};
+      {"linear_solver", "mumps"}, {"print_level", "0"}, {"sb", "yes"}, {"mumps_mem_percent", "10"},
+      {"mumps_pivot_order", "0"}, {"fast_step_computation", "yes"}};
   /// Applied on top of `options` for warm-started solves: the recipe that makes interior-point warm starts pay.
   std::map<std::string, std::string> warmOptions = {
-      {"warm_start_init_point", "yes"}, {"mu_init", "1e-6"},
+      {"warm_start_init_point", "yes"}, {"mu_init", "1e-7"},
       {"warm_start_bound_push", "1e-9"}, {"warm_start_bound_frac", "1e-9"},
       {"warm_start_slack_bound_push", "1e-9"}, {"warm_start_slack_bound_frac", "1e-9"},
       {"warm_start_mult_bound_push", "1e-9"}};
