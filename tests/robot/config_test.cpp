@@ -16,7 +16,7 @@ struct Inner {
     v("gain", gain);
     v("offset", offset);
   }
-  void validate() const { config::require(gain > 0.0, "inner.gain", gain, "> 0"); }
+  void validate() const { config::require(gain > 0.0, "gain", gain, "> 0"); }  // the loader adds the path
 };
 
 struct Outer {

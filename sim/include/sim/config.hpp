@@ -23,8 +23,8 @@ struct GroundConfig {
     v("restitution", restitution);
   }
   void validate() const {
-    require(std::isfinite(lateralFriction) && lateralFriction >= 0.0, "ground.lateral_friction", lateralFriction, ">= 0");
-    require(restitution >= 0.0 && restitution <= 1.0, "ground.restitution", restitution, "in [0, 1]");
+    require(std::isfinite(lateralFriction) && lateralFriction >= 0.0, "lateral_friction", lateralFriction, ">= 0");
+    require(restitution >= 0.0 && restitution <= 1.0, "restitution", restitution, "in [0, 1]");
   }
 };
 
@@ -56,7 +56,7 @@ struct NoiseConfig {
                           {"noise.orientation_std", orientation}}) {
       require(std::isfinite(x) && x >= 0.0, key, x, ">= 0");
     }
-    require(gyroBias.allFinite() && accelerometerBias.allFinite(), "noise.gyro_bias/accelerometer_bias", "finite");
+    require(gyroBias.allFinite() && accelerometerBias.allFinite(), "gyro_bias/accelerometer_bias", "finite");
   }
 };
 
