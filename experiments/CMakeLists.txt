@@ -2,11 +2,18 @@
 # commands around it. Depends on every layer.
 add_library(experiments
   src/plot.cpp
-  src/walk.cpp)
+  src/walk.cpp
+  src/sweep.cpp
+  src/merge.cpp)
 target_include_directories(experiments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(experiments PUBLIC solo::wbc solo::sim PRIVATE solo_warnings)
-target_compile_definitions(experiments PUBLIC SOLO_EXPERIMENTS_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
+target_compile_definitions(experiments PUBLIC SOLO_EXPERIMENTS_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs"
+                                          PRIVATE SOLO_VERSION="${PROJECT_VERSION}")
 add_library(solo::experiments ALIAS experiments)
 
 add_executable(solo12_walk tools/walk.cpp)
 target_link_libraries(solo12_walk PRIVATE solo::experiments solo_warnings)
+
+add_executable(solo12_experiment tools/experiment.cpp)
+target_link_libraries(solo12_experiment PRIVATE solo::experiments solo_warnings)
+add_dependencies(solo12_experiment solo12_walk)

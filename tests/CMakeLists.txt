@@ -26,4 +26,7 @@ solo_add_layer_tests(ocp solo::ocp solo::sim)  # sim: the CVODE plant for the cl
 solo_add_test(ocp ocp/no_malloc_test.cpp ocp_nomalloc)
 solo_add_layer_tests(wbc solo::wbc)
 solo_add_layer_tests(experiments solo::experiments)
+target_compile_definitions(experiments_sweep_test PRIVATE SOLO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/experiments/data"
+                           SOLO_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" SOLO_NOTEBOOKS_DIR="${CMAKE_SOURCE_DIR}/notebooks-export")
+add_dependencies(experiments_sweep_test solo12_walk)
 solo_add_test(wbc wbc/no_malloc_test.cpp wbc_nomalloc)

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -104,7 +105,7 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                "  \"rms_forward_mps\": %.5f,\n  \"rms_lateral_mps\": %.5f,\n  \"rms_yaw_rate_radps\": %.5f,\n"
                "  \"oscillation_forward_mps\": %.5f,\n  \"oscillation_roll_rad\": %.5f,\n  \"oscillation_pitch_rad\": %.5f,\n"
                "  \"min_height_m\": %.4f,\n  \"peak_torque_Nm\": %.4f,\n  \"torque_p99_Nm\": %.4f,\n  \"peak_feed_forward_Nm\": %.4f,\n"
-               "  \"friction_violation_applied_N\": %.5f,\n  \"friction_violation_planned_N\": %.3g,\n"
+               "  \"slip_per_step_m\": %.6f,\n  \"friction_violation_applied_N\": %.5f,\n  \"friction_violation_planned_N\": %.3g,\n"
                "  \"kinematic_violation_planned_m2\": %.3g,\n"
                "  \"solve_s\": {\"median\": %.6f, \"p99\": %.6f, \"max\": %.6f},\n"
                "  \"wall_s\": %.3f,\n  \"real_time_factor\": %.3f,\n"
@@ -113,7 +114,7 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                q(s.mpc).c_str(), q(command).c_str(), error.empty() ? "null" : q(error).c_str(), s.fell ? "true" : "false",
                q(s.dampingReason).c_str(), s.walkedSeconds, s.distance, s.holdStart, s.holdEnd, s.rmsForward,
                s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll, s.oscillationPitch, s.minHeight,
-               s.peakTorque, s.torqueP99, s.peakFeedForward, s.frictionViolation, s.plannedFrictionViolation,
+               s.peakTorque, s.torqueP99, s.peakFeedForward, s.slipPerStep, s.frictionViolation, s.plannedFrictionViolation,
                s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.wallSeconds, s.realTimeFactor,
                st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.ddpFallbacks, st.shiftedFallbacks,
                st.planExhausted, st.skippedUpdates, st.qpFailures);
@@ -152,6 +153,19 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   s.mpc = controller.mpcName();
   std::tie(s.holdStart, s.holdEnd) = holdPhase(profile, duration);
 
+  {
+    File meta(outDir + "/metadata.json");
+    const std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    std::string cmd;
+    for (char c : command) cmd += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    std::fprintf(meta.get(),
+                 "{\n  \"tool\": \"solo12_control\",\n  \"version\": \"%s\",\n  \"date\": \"%s\",\n  \"command\": \"%s\",\n"
+                 "  \"mpc\": \"%s\",\n  \"files\": [\"config.yaml\", \"timeseries.csv\", \"mpc.csv\", \"summary.json\", "
+                 "\"velocities.svg\", \"top_view.svg\"]\n}\n",
+                 SOLO_VERSION, date, cmd.c_str(), s.mpc.c_str());
+  }
   File series(outDir + "/timeseries.csv");
   writeHeader(series.get());
   const double dt = config.sim.controlPeriod, mu = config.controller.ocp.mu;
@@ -161,6 +175,12 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   int holdSamples = 0;
   s.minHeight = 1e9;
   Vector3 lastPosition = Vector3::Zero();
+  // foot slip: the contact point of each foot sphere (a radius below its centre) sliding while in contact
+  robot::Data truth(model);
+  const auto footIds = robot::solo12::footFrameIds(model);
+  double slip = 0.0;
+  int stancePhases = 0;
+  std::array<bool, 4> wasInContact{};
   std::string error;
   const auto wall0 = std::chrono::steady_clock::now();
   try {
@@ -203,6 +223,16 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
           if (fi.z() <= 0.0) continue;
           s.frictionViolation =
               std::max({s.frictionViolation, std::abs(fi.x()) - mu * fi.z(), std::abs(fi.y()) - mu * fi.z()});
+        }
+        robot::forwardKinematics(model, truth, gt.q, gt.v);
+        for (int i = 0; i < 4; ++i) {
+          if (gt.footContact[i]) {
+            const robot::Motion m = robot::frameVelocity(model, truth, footIds[i], robot::ReferenceFrame::LOCAL_WORLD_ALIGNED);
+            const Vector3 contactPoint = m.v + m.w.cross(Vector3(0, 0, -robot::solo12::kFootRadius));
+            slip += contactPoint.head<2>().norm() * dt;
+            if (!wasInContact[i]) ++stancePhases;
+          }
+          wasInContact[i] = gt.footContact[i];
         }
         if (k % 10 == 0) {
           t.push_back(r.walkTime), vx.push_back(v.x()), vy.push_back(v.y()), wz.push_back(v.z());
@@ -250,6 +280,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   }
   if (s.minHeight > 1e8) s.minHeight = 0.0;
   s.torqueP99 = percentile(tickTorque, 0.99);
+  s.slipPerStep = stancePhases > 0 ? slip / stancePhases : 0.0;
 
   // the solver log
   std::vector<double> solve;

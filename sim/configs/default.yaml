@@ -20,3 +20,5 @@ noise:                     # sensor imperfections: white-noise standard deviatio
 pushes: []                 # e.g. [{time: 2.0, duration: 0.1, force: [0, 20, 0]}, {time: 3.0, impulse: [0, 1.5, 0]}]
 initial_joints: [0, 0.9, -1.64, 0, 0.9, -1.64, 0, 0.9, -1.64, 0, 0.9, -1.64]   # q_init, FL FR HL HR × HAA HFE KFE
 initial_height: 0          # m above standing at t = 0 (e.g. 0.05 for a drop)
+payload_mass: 0            # kg on the simulated base only: a model error the controller does not know of
+payload_position: [0, 0, 0]  # m, base frame

@@ -127,13 +127,20 @@ struct BulletSimulation::Impl {
     return {SE3(V, inertia.com()), eig.eigenvalues()};
   }
 
+  // The simulated body's inertia: the model's, plus on the base the unmodelled payload (a point mass).
+  robot::Inertia bodyInertia(int i) const {
+    robot::Inertia I = model.bodies[i].inertia;
+    if (i == 0 && config.payloadMass > 0.0) I += robot::Inertia::FromCom(config.payloadMass, config.payloadPosition, Matrix3::Zero());
+    return I;
+  }
+
   void buildRobot() {
     const int n = model.nbodies();
     std::vector<Vector3> principal(n);
     bodyMcom.resize(n);
-    for (int i = 0; i < n; ++i) std::tie(bodyMcom[i], principal[i]) = principalFrame(model.bodies[i].inertia);
+    for (int i = 0; i < n; ++i) std::tie(bodyMcom[i], principal[i]) = principalFrame(bodyInertia(i));
 
-    body = std::make_unique<btMultiBody>(n - 1, model.bodies[0].inertia.m, toBt(principal[0]), false, false);
+    body = std::make_unique<btMultiBody>(n - 1, bodyInertia(0).m, toBt(principal[0]), false, false);
     for (int i = 1; i < n; ++i) {
       const robot::Body& b = model.bodies[i];
       const SE3& P = b.placement;
@@ -333,7 +340,7 @@ struct BulletSimulation::Impl {
                                              const robot::JointVector& tau) {
     setMultiBodyState(q, v);
     body->clearForcesAndTorques();
-    body->addBaseForce(toBt(model.bodies[0].inertia.m * config.gravity));
+    body->addBaseForce(toBt(bodyInertia(0).m * config.gravity));
     for (int i = 1; i < model.nbodies(); ++i) body->addLinkForce(i - 1, toBt(model.bodies[i].inertia.m * config.gravity));
     for (int j = 0; j < robot::kActuatedJoints; ++j) body->addJointTorque(j, tau[j]);
     const int ndof = 6 + body->getNumDofs();

@@ -125,6 +125,25 @@ TEST_F(BulletTest, ContactForcesCarryTheWeightAndASteadyPush) {
   for (bool c : simulation.groundTruth().footContact) EXPECT_TRUE(c);
 }
 
+TEST_F(BulletTest, AnUnmodelledPayloadWeighsOnTheFeet) {
+  SimConfig config;
+  config.payloadMass = 0.1;
+  config.payloadPosition = Vector3(0.05, 0.0, 0.02);
+  BulletSimulation simulation(model(), config);
+  const JointCommand cmd = standingCommand(model(), solo12::qInit(), 6.0, 0.3);
+  double fz = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    simulation.send(cmd);
+    if (k >= 500) {
+      for (const Vector3& f : simulation.groundTruth().footForces) fz += f.z() / 500.0;
+    }
+  }
+  EXPECT_NEAR(fz, (model().mass + 0.1) * 9.81, 0.01 * model().mass * 9.81);
+  // the model-side state is unchanged: the base pose still reads back through the payload-shifted frame
+  EXPECT_NEAR(simulation.groundTruth().q.segment<4>(3).norm(), 1.0, 1e-9);
+  EXPECT_LT(simulation.groundTruth().v.head<6>().norm(), 1e-3);
+}
+
 TEST_F(BulletTest, DropFromFiveCentimetresSettlesAndTorquesStaySaturated) {
   SimConfig config;
   config.initialHeight = 0.05;

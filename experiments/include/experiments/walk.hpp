@@ -49,6 +49,7 @@ struct WalkSummary {
   double minHeight = 0.0;           ///< lowest base height while walking (m)
   double peakTorque = 0.0, peakFeedForward = 0.0;  ///< |τ| applied, |τ_ff| commanded (N·m)
   double torqueP99 = 0.0;           ///< 99th percentile over the walking ticks of max |τ| (peaks without the impacts)
+  double slipPerStep = 0.0;         ///< mean horizontal slide of the feet's contact points per stance phase in Bullet (m)
   double frictionViolation = 0.0;   ///< largest (|f_t| − μ f_n)⁺ of the applied (Bullet) foot forces, μ of the MPC (N)
   double plannedFrictionViolation = 0.0, plannedKinematicViolation = 0.0;  ///< of the MPC plans used (N, m²)
   double solveMedian = 0.0, solveP99 = 0.0, solveMax = 0.0;  ///< primary solver wall time per update (s)
@@ -56,7 +57,8 @@ struct WalkSummary {
   wbc::ControllerStats stats;
 };
 
-/// Runs the walk and writes `outDir`: config.yaml (resolved), timeseries.csv (one row per tick),
+/// Runs the walk and writes `outDir`: config.yaml (resolved), metadata.json (version, date, command),
+/// timeseries.csv (one row per tick),
 /// mpc.csv (one row per MPC update), summary.json, velocities.svg and top_view.svg. Files are flushed
 /// as the run goes and the summary is written even when the run fails midway (with its error), then
 /// the error is rethrown. `progress` (if set) receives a line about once per simulated second.

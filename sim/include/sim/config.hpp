@@ -76,9 +76,9 @@ struct PushConfig {
     v("impulse", impulse);
   }
   void validate() const {
-    require(time >= 0.0, "pushes[].time", time, ">= 0");
-    require(duration >= 0.0, "pushes[].duration", duration, ">= 0");
-    require(force.allFinite() && impulse.allFinite(), "pushes[].force/impulse", "finite");
+    require(time >= 0.0, "time", time, ">= 0");
+    require(duration >= 0.0, "duration", duration, ">= 0");
+    require(force.allFinite() && impulse.allFinite(), "force/impulse", "finite");
     require(duration > 0.0 ? impulse.isZero() : force.isZero(), "pushes[]",
             "a force with duration > 0 or an impulse with duration 0");
   }
@@ -98,6 +98,8 @@ struct SimConfig {
   std::vector<PushConfig> pushes;
   robot::JointVector initialJoints = robot::solo12::qInit();  ///< the standing posture at t = 0
   double initialHeight = 0.0;  ///< extra height of the base above standing at t = 0 (m), e.g. for a drop
+  double payloadMass = 0.0;    ///< kg added to the simulated base only (a model error the controller does not know)
+  Eigen::Vector3d payloadPosition = Eigen::Vector3d::Zero();  ///< where, in the base frame (m)
 
   template <class V>
   void fields(V& v) {
@@ -112,6 +114,8 @@ struct SimConfig {
     v("pushes", pushes);
     v("initial_joints", initialJoints);
     v("initial_height", initialHeight);
+    v("payload_mass", payloadMass);
+    v("payload_position", payloadPosition);
   }
   void validate() const {
     require(controlPeriod > 0.0 && controlPeriod <= 0.01, "control_period", controlPeriod, "in (0, 0.01] s");
@@ -122,6 +126,8 @@ struct SimConfig {
     require(jointDamping >= 0.0, "joint_damping", jointDamping, ">= 0");
     require(initialJoints.allFinite(), "initial_joints", "finite");
     require(initialHeight >= 0.0, "initial_height", initialHeight, ">= 0");
+    require(payloadMass >= 0.0 && std::isfinite(payloadMass), "payload_mass", payloadMass, ">= 0 kg");
+    require(payloadPosition.allFinite(), "payload_position", "finite");
     ground.validate();
     noise.validate();
     for (const PushConfig& p : pushes) p.validate();

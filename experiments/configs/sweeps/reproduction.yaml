@@ -1,0 +1,11 @@
+# The paper's comparison (Section V-B, Fig. 7–9): both scenarios × the three MPC variants × both solvers.
+name: reproduction
+description: >-
+  The forward (to 0.8 m/s) and S-curve (±0.8 rad/s at 0.5 m/s) scenarios with the linear, nonlinear and
+  footstep MPCs, each solved by our DDP (the paper's penalty form) and by Ipopt (hard constraints).
+figures: reproduction
+base: {}
+grid:
+  scenario: [forward, s-curve]
+  controller.variant: [linear, nonlinear, footsteps]
+  controller.solver: [ddp, ipopt]

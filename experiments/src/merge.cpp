@@ -1,0 +1,412 @@
+// Merging a sweep's run folders: the results table, the figures (SVG) and the notebook (nbformat 4).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "experiments/plot.hpp"
+#include "experiments/sweep.hpp"
+#include "experiments/walk.hpp"
+#include "robot/config.hpp"
+
+namespace experiments {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Row = std::vector<std::pair<std::string, std::string>>;
+
+void flatten(const YAML::Node& n, const std::string& prefix, Row& row) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) flatten(kv.second, (prefix.empty() ? "" : prefix + "_") + kv.first.as<std::string>(), row);
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) flatten(n[i], prefix + "_" + std::to_string(i), row);
+  } else {
+    row.emplace_back(prefix, n.IsNull() ? "" : n.Scalar());
+  }
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+/// Columns of a run's timeseries.csv (every `stride`-th row).
+std::map<std::string, std::vector<double>> readSeries(const std::string& path, const std::vector<std::string>& columns,
+                                                      int stride = 10) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read '" + path + "'");
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> header;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) header.push_back(line);
+  std::vector<int> index;
+  for (const std::string& c : columns) {
+    const auto it = std::find(header.begin(), header.end(), c);
+    if (it == header.end()) throw std::runtime_error(path + ": no column '" + c + "'");
+    index.push_back(static_cast<int>(it - header.begin()));
+  }
+  std::map<std::string, std::vector<double>> out;
+  std::vector<std::string> cells;
+  for (int row = 0; std::getline(f, line); ++row) {
+    if (row % stride) continue;
+    cells.clear();
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) cells.push_back(line);
+    for (std::size_t c = 0; c < columns.size(); ++c) out[columns[c]].push_back(std::atof(cells[index[c]].c_str()));
+  }
+  return out;
+}
+
+const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22"};
+
+/// What a run is, read from its resolved config.
+struct RunInfo {
+  std::string id, dir;
+  WalkConfig config;
+  std::map<std::string, std::string> summary;
+  bool ok = false;
+};
+
+std::string label(const RunInfo& r) { return r.config.controller.variant + "-" + r.config.controller.solver; }
+
+void reproductionFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+  std::map<std::string, std::vector<const RunInfo*>> groups;  // by scenario and solver
+  for (const RunInfo& r : runs) {
+    if (r.ok) groups[r.config.scenario + "-" + r.config.controller.solver].push_back(&r);
+  }
+  for (const auto& [key, group] : groups) {
+    SvgFigure fig7;
+    const char* names[3] = {"forward velocity (m/s)", "lateral velocity (m/s)", "yaw rate (rad/s)"};
+    const char* cols[3] = {"vx", "vy", "wz"};
+    const char* refs[3] = {"ref_vx", "ref_vy", "ref_wz"};
+    SvgFigure fig8(700, 600);
+    auto& top = fig8.addPanel("top view (Fig. 8) — " + key, "x (m)", "y (m)");
+    top.equalAspect = true;
+    SvgFigure fig9(900, 220);
+    for (int p = 0; p < 3; ++p) {
+      auto& panel = fig7.addPanel(std::string(names[p]) + " (Fig. 7) — " + key, "walking time (s)", names[p]);
+      for (std::size_t i = 0; i < group.size(); ++i) {
+        auto d = readSeries(group[i]->dir + "/timeseries.csv", {"walk_t", cols[p], refs[p]});
+        if (i == 0) panel.series.push_back({"reference", "#d62728", d["walk_t"], d[refs[p]], true});
+        panel.series.push_back({label(*group[i]), kColors[i % 8], d["walk_t"], d[cols[p]]});
+      }
+    }
+    const char* joints[3] = {"HAA", "HFE", "KFE"};
+    for (int j = 0; j < 3; ++j) {
+      auto& panel = fig9.addPanel(std::string("hind-right ") + joints[j] + " torque (Fig. 9) — " + key,
+                                  "walking time (s)", "N·m");
+      for (std::size_t i = 0; i < group.size(); ++i) {
+        auto d = readSeries(group[i]->dir + "/timeseries.csv", {"walk_t", "tau_" + std::to_string(9 + j)}, 1);
+        SvgFigure::Series s{label(*group[i]), kColors[i % 8], {}, {}};
+        for (std::size_t k = 0; k < d["walk_t"].size(); ++k) {  // one second at top speed
+          if (d["walk_t"][k] >= 4.5 && d["walk_t"][k] < 5.0) s.x.push_back(d["walk_t"][k]), s.y.push_back(d["tau_" + std::to_string(9 + j)][k]);
+        }
+        panel.series.push_back(s);
+      }
+    }
+    for (std::size_t i = 0; i < group.size(); ++i) {
+      auto d = readSeries(group[i]->dir + "/timeseries.csv", {"x", "y"});
+      top.series.push_back({label(*group[i]), kColors[i % 8], d["x"], d["y"]});
+    }
+    fig7.write(out + "/fig7-velocities-" + key + ".svg");
+    fig8.write(out + "/fig8-top-view-" + key + ".svg");
+    fig9.write(out + "/fig9-hind-torques-" + key + ".svg");
+  }
+}
+
+void compensationFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+  SvgFigure fig;
+  const char* names[3] = {"forward velocity (m/s)", "roll (rad)", "pitch (rad)"};
+  const char* cols[3] = {"vx", "roll", "pitch"};
+  for (int p = 0; p < 3; ++p) {
+    auto& panel = fig.addPanel(std::string(names[p]) + " with and without f_comp (Fig. 4)", "walking time (s)", names[p]);
+    int c = 0;
+    for (const RunInfo& r : runs) {
+      if (!r.ok) continue;
+      auto d = readSeries(r.dir + "/timeseries.csv", {"walk_t", cols[p], "ref_vx"});
+      if (p == 0 && c == 0) panel.series.push_back({"reference", "#d62728", d["walk_t"], d["ref_vx"], true});
+      panel.series.push_back({std::string(r.config.controller.wbc.compensation ? "with" : "without") + " f_comp (" + label(r) + ")",
+                              kColors[c++ % 8], d["walk_t"], d[cols[p]]});
+    }
+  }
+  fig.write(out + "/fig4-compensation.svg");
+}
+
+void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+  SvgFigure fig;
+  const std::vector<std::pair<std::string, std::string>> metrics = {
+      {"friction_violation_planned_N", "planned friction-cone violation (N)"},
+      {"friction_violation_applied_N", "applied (Bullet) friction-cone violation (N)"},
+      {"slip_per_step_m", "foot slip per step in Bullet (m)"},
+      {"kinematic_violation_planned_m2", "planned kinematic-limit violation (m²)"},
+      {"rms_forward_mps", "forward-velocity RMS error (m/s)"}};
+  for (const auto& [key, name] : metrics) {
+    auto& panel = fig.addPanel(name + " vs DDP friction-penalty weight", "log10(friction penalty weight)", name);
+    SvgFigure::Series ddp{"DDP, penalty", kColors[0], {}, {}}, ipopt{"Ipopt, hard constraints", "#d62728", {}, {}, true};
+    double lo = 1e9, hi = -1e9, hard = std::nan("");
+    for (const RunInfo& r : runs) {
+      if (!r.ok || !r.summary.count(key)) continue;
+      const double v = std::atof(r.summary.at(key).c_str());
+      if (r.config.controller.solver == "ipopt") {
+        hard = v;
+      } else {
+        const double w = std::log10(r.config.controller.ocp.frictionWeight);
+        ddp.x.push_back(w), ddp.y.push_back(v), lo = std::min(lo, w), hi = std::max(hi, w);
+      }
+    }
+    std::vector<std::size_t> order(ddp.x.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ddp.x[a] < ddp.x[b]; });
+    SvgFigure::Series sorted{ddp.label, ddp.color, {}, {}};
+    for (std::size_t i : order) sorted.x.push_back(ddp.x[i]), sorted.y.push_back(ddp.y[i]);
+    panel.series.push_back(sorted);
+    if (std::isfinite(hard) && lo <= hi) ipopt.x = {lo, hi}, ipopt.y = {hard, hard}, panel.series.push_back(ipopt);
+  }
+  fig.write(out + "/constraint-vs-penalty.svg");
+}
+
+void robustnessFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+  // the largest survived push per MPC and push direction
+  std::map<std::string, std::map<double, bool>> fell;  // MPC/direction → impulse → fell
+  for (const RunInfo& r : runs) {
+    if (!r.ok || r.config.sim.pushes.empty()) continue;
+    const auto& p = r.config.sim.pushes.front();
+    const std::string dir = std::abs(p.impulse.y()) > std::abs(p.impulse.x()) ? "lateral" : "forward";
+    fell[label(r) + " " + dir][p.impulse.norm()] = r.summary.at("fell") == "true";
+  }
+  SvgFigure fig;
+  auto& panel = fig.addPanel("survived (1) or fell (0) after a push at a given impulse", "impulse (N·s)", "survived");
+  std::ofstream md(out + "/largest-survived-push.md");
+  md << "| MPC | push | largest survived impulse (N·s) | smallest impulse that made it fall |\n|---|---|---|---|\n";
+  int c = 0;
+  for (const auto& [name, levels] : fell) {
+    SvgFigure::Series s{name, kColors[c++ % 8], {}, {}};
+    double survived = 0.0, failed = std::nan("");
+    for (const auto& [impulse, f] : levels) {
+      s.x.push_back(impulse), s.y.push_back(f ? 0.0 : 1.0);
+      if (!f && std::isnan(failed)) survived = impulse;
+      if (f && std::isnan(failed)) failed = impulse;
+    }
+    panel.series.push_back(s);
+    const std::size_t space = name.rfind(' ');
+    md << "| " << name.substr(0, space) << " | " << name.substr(space + 1) << " | " << survived << " | "
+       << (std::isnan(failed) ? std::string("none fell") : std::to_string(failed)) << " |\n";
+  }
+  fig.write(out + "/robustness.svg");
+}
+
+// ---- the notebook ----
+
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else o += c;
+  }
+  return o + "\"";
+}
+
+std::string cell(const std::string& type, const std::string& source) {
+  std::string lines, line;
+  std::stringstream ss(source);
+  std::vector<std::string> parts;
+  while (std::getline(ss, line)) parts.push_back(line);
+  for (std::size_t i = 0; i < parts.size(); ++i) lines += (i ? ", " : "") + jsonString(parts[i] + (i + 1 < parts.size() ? "\n" : ""));
+  std::string c = "  {\"cell_type\": \"" + type + "\", \"metadata\": {}, \"source\": [" + lines + "]";
+  if (type == "code") c += ", \"execution_count\": null, \"outputs\": []";
+  return c + "}";
+}
+
+std::string figureCode(const std::string& figures) {
+  if (figures == "reproduction") {
+    return R"(# Fig. 7, 8, 9 of the paper: per scenario and solver, the three variants
+for (scenario, solver), group in runs.groupby(['scenario', 'solver']):
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    for i, (_, r) in enumerate(group.iterrows()):
+        ts = series(r['id'])
+        for ax, col in zip(axes, ['vx', 'vy', 'wz']):
+            if i == 0:
+                ax.plot(ts.walk_t, ts['ref_' + col], 'r--', label='reference')
+            ax.plot(ts.walk_t, ts[col], label=r['variant'])
+            ax.set_ylabel(col)
+    axes[0].legend(); axes[-1].set_xlabel('walking time (s)')
+    fig.suptitle(f'velocities (Fig. 7), {scenario}, {solver}')
+    save(fig, f'fig7-velocities-{scenario}-{solver}')
+    fig, ax = plt.subplots(figsize=(7, 6))
+    for _, r in group.iterrows():
+        ts = series(r['id']); ax.plot(ts.x, ts.y, label=r['variant'])
+    ax.set_aspect('equal'); ax.legend(); ax.set_xlabel('x (m)'); ax.set_ylabel('y (m)')
+    ax.set_title(f'top view (Fig. 8), {scenario}, {solver}')
+    save(fig, f'fig8-top-view-{scenario}-{solver}')
+    fig, axes = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
+    for _, r in group.iterrows():
+        ts = series(r['id']); top = ts[(ts.walk_t >= 4.5) & (ts.walk_t < 5.0)]
+        for ax, j, name in zip(axes, [9, 10, 11], ['HAA', 'HFE', 'KFE']):
+            ax.plot(top.walk_t, top[f'tau_{j}'], label=r['variant']); ax.set_ylabel(f'HR {name} (N·m)')
+    axes[0].legend(); axes[-1].set_xlabel('walking time (s)')
+    fig.suptitle(f'hind-leg torques at top speed (Fig. 9), {scenario}, {solver}')
+    save(fig, f'fig9-hind-torques-{scenario}-{solver}'))";
+  }
+  if (figures == "compensation") {
+    return R"(# Fig. 4 of the paper: with and without the compensation term
+fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+for _, r in runs.iterrows():
+    ts = series(r['id'])
+    name = 'with f_comp' if str(r['compensation']).lower() == 'true' else 'without f_comp'
+    for ax, col in zip(axes, ['vx', 'roll', 'pitch']):
+        ax.plot(ts.walk_t, ts[col], label=name); ax.set_ylabel(col)
+axes[0].legend(); axes[-1].set_xlabel('walking time (s)')
+save(fig, 'fig4-compensation'))";
+  }
+  if (figures == "penalty") {
+    return R"(# constraint vs penalty: violations against the DDP penalty weight, the Ipopt result as a line
+metrics = ['friction_violation_planned_N', 'friction_violation_applied_N', 'slip_per_step_m',
+           'kinematic_violation_planned_m2', 'rms_forward_mps']
+ddp = runs[runs.solver == 'ddp'].sort_values('friction_weight'); hard = runs[runs.solver == 'ipopt']
+fig, axes = plt.subplots(len(metrics), 1, figsize=(8, 12), sharex=True)
+for ax, m in zip(axes, metrics):
+    ax.semilogx(ddp.friction_weight, ddp[m], 'o-', label='DDP, penalty')
+    if len(hard):
+        ax.axhline(hard[m].iloc[0], color='r', linestyle='--', label='Ipopt, hard constraints')
+    ax.set_ylabel(m)
+axes[0].legend(); axes[-1].set_xlabel('friction penalty weight')
+save(fig, 'constraint-vs-penalty'))";
+  }
+  if (figures == "robustness") {
+    return R"(# the largest survived push per MPC
+fig, ax = plt.subplots(figsize=(8, 4))
+for (variant, solver), g in runs.groupby(['variant', 'solver']):
+    g = g.sort_values('push_impulse')
+    ax.plot(g.push_impulse, 1 - g.fell.astype(str).str.lower().eq('true').astype(int), 'o-', label=f'{variant}-{solver}')
+ax.set_xlabel('impulse (N·s)'); ax.set_ylabel('survived'); ax.legend()
+save(fig, 'robustness'))";
+  }
+  return "# no figure set for this sweep";
+}
+
+}  // namespace
+
+std::string notebook(const Sweep& sweep) {
+  std::vector<std::string> cells;
+  cells.push_back(cell("markdown", "# " + sweep.name + "\n\n" + sweep.description +
+                                       "\n\nGenerated by `solo12_experiment`; it reads the files of this run folder "
+                                       "(`results.csv`, and each run's `timeseries.csv`) and draws the figures as PNG."));
+  cells.push_back(cell("code", "NAME = '" + sweep.name + "'\n" + R"(import os
+# the run folder: where this notebook sits (solo12_experiment writes it there), or runs/NAME from notebooks-export/
+if not os.path.exists('results.csv'):
+    os.chdir(os.path.join('..', 'runs', NAME))
+import pandas as pd
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt
+runs = pd.read_csv('results.csv')
+def series(run_id):
+    return pd.read_csv(os.path.join(run_id, 'timeseries.csv'))
+def save(fig, name):
+    fig.tight_layout(); fig.savefig(name + '.png', dpi=80); plt.close(fig)
+runs)"));
+  cells.push_back(cell("code", figureCode(sweep.figures)));
+  std::ostringstream f;
+  f << "{\n \"nbformat\": 4,\n \"nbformat_minor\": 5,\n \"metadata\": {\"kernelspec\": {\"name\": \"python3\", "
+       "\"display_name\": \"Python 3\", \"language\": \"python\"}, \"language_info\": {\"name\": \"python\"}},\n \"cells\": [\n";
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    std::string c = cells[i];
+    c.insert(c.find("\"metadata\""), "\"id\": \"cell-" + std::to_string(i) + "\", ");  // nbformat 4.5: an id per cell
+    f << c << (i + 1 < cells.size() ? ",\n" : "\n");
+  }
+  f << " ]\n}\n";
+  return f.str();
+}
+
+
+
+void mergeSweep(const Sweep& sweep, const std::string& outDir) {
+  std::vector<RunInfo> runs;
+  std::vector<Row> rows;
+  std::vector<std::string> header;
+  for (const SweepRun& run : sweep.runs) {
+    RunInfo info;
+    info.id = run.id;
+    info.dir = outDir + "/" + run.id;
+    info.config = robot::config::parse<WalkConfig>(run.config, run.id);
+    Row row = {{"id", run.id},
+               {"scenario", info.config.scenario},
+               {"variant", info.config.controller.variant},
+               {"solver", info.config.controller.solver},
+               {"friction_weight", std::to_string(info.config.controller.ocp.frictionWeight)},
+               {"compensation", info.config.controller.wbc.compensation ? "true" : "false"},
+               {"push_impulse", info.config.sim.pushes.empty() ? "0" : std::to_string(info.config.sim.pushes.front().impulse.norm())}};
+    for (const auto& [key, value] : run.overrides) row.emplace_back(key, value);
+    const std::string path = info.dir + "/summary.json";
+    if (fs::exists(path)) {
+      try {
+        flatten(YAML::LoadFile(path), "", row);
+        info.ok = true;
+      } catch (const YAML::Exception& e) {
+        row.emplace_back("error", std::string("unreadable summary: ") + e.what());
+      }
+    } else {
+      row.emplace_back("error", "not run");
+    }
+    for (const auto& [k, v] : row) {
+      info.summary[k] = v;
+      if (std::find(header.begin(), header.end(), k) == header.end()) header.push_back(k);
+    }
+    if (info.summary.count("error") && !info.summary["error"].empty()) info.ok = false;
+    rows.push_back(row);
+    runs.push_back(info);
+  }
+  {
+    std::ofstream csv(outDir + "/results.csv");
+    for (std::size_t i = 0; i < header.size(); ++i) csv << (i ? "," : "") << csvField(header[i]);
+    csv << "\n";
+    for (const RunInfo& r : runs) {
+      for (std::size_t i = 0; i < header.size(); ++i) {
+        const auto it = r.summary.find(header[i]);
+        csv << (i ? "," : "") << csvField(it == r.summary.end() ? "" : it->second);
+      }
+      csv << "\n";
+    }
+  }
+  {
+    const std::vector<std::pair<std::string, std::string>> shown = {
+        {"fell", "fell"}, {"rms_forward_mps", "v_x RMS (m/s)"}, {"rms_lateral_mps", "v_y RMS"},
+        {"rms_yaw_rate_radps", "ω_z RMS (rad/s)"}, {"oscillation_forward_mps", "v_x osc. (m/s)"},
+        {"torque_p99_Nm", "τ p99 (N·m)"}, {"friction_violation_planned_N", "planned cone viol. (N)"},
+        {"friction_violation_applied_N", "applied cone viol. (N)"}, {"slip_per_step_m", "slip/step (m)"},
+        {"kinematic_violation_planned_m2", "planned kin. viol. (m²)"}, {"solve_s_median", "solve median (s)"},
+        {"fallbacks_primary_failures", "primary failures"}};
+    std::ofstream md(outDir + "/results.md");
+    md << "| run |";
+    for (const auto& s : shown) md << " " << s.second << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < shown.size(); ++i) md << "---|";
+    md << "\n";
+    for (const RunInfo& r : runs) {
+      md << "| " << r.id << " |";
+      for (const auto& s : shown) {
+        const auto it = r.summary.find(s.first);
+        md << " " << (it == r.summary.end() ? "" : it->second) << " |";
+      }
+      md << "\n";
+    }
+  }
+  if (sweep.figures == "reproduction") reproductionFigures(runs, outDir);
+  if (sweep.figures == "compensation") compensationFigures(runs, outDir);
+  if (sweep.figures == "penalty") penaltyFigures(runs, outDir);
+  if (sweep.figures == "robustness") robustnessFigures(runs, outDir);
+  std::ofstream nb(outDir + "/" + sweep.name + ".ipynb");
+  nb << notebook(sweep);
+  if (!nb) throw std::runtime_error("cannot write the notebook in '" + outDir + "'");
+}
+
+}  // namespace experiments

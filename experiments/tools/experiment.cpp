@@ -1,0 +1,65 @@
+// Runs an experiment: a sweep of closed-loop walks in parallel processes (or a Slurm job array), merged
+// into one table with figures and a notebook.
+//   solo12_experiment NAME|FILE.yaml [--jobs N] [--slurm] [--slurm-options "..."] [--out DIR] [--merge-only]
+// NAME is one of experiments/configs/sweeps/*.yaml (reproduction, compensation, constraint-vs-penalty,
+// robustness, ...). An interrupted sweep resumes: runs with a summary are not run again.
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "experiments/sweep.hpp"
+
+int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  std::string which, out, slurmOptions;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool slurm = false, mergeOnly = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--jobs" && i + 1 < argc) jobs = std::atoi(argv[++i]);
+    else if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--slurm") slurm = true;
+    else if (a == "--slurm-options" && i + 1 < argc) slurmOptions = argv[++i];
+    else if (a == "--merge-only") mergeOnly = true;
+    else if (which.empty() && a[0] != '-') which = a;
+    else {
+      std::fprintf(stderr, "usage: %s NAME|FILE.yaml [--jobs N] [--slurm] [--slurm-options OPTS] [--out DIR] [--merge-only]\n"
+                           "(unknown or incomplete argument '%s')\n", argv[0], a.c_str());
+      return 2;
+    }
+  }
+  if (which.empty()) {
+    std::fprintf(stderr, "usage: %s NAME|FILE.yaml ...; the shipped experiments:", argv[0]);
+    for (const auto& e : fs::directory_iterator(std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps")) {
+      std::fprintf(stderr, " %s", e.path().stem().c_str());
+    }
+    std::fprintf(stderr, "\n");
+    return 2;
+  }
+  try {
+    const std::string path = fs::exists(which) ? which : std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps/" + which + ".yaml";
+    const experiments::Sweep sweep = experiments::Sweep::load(path);
+    experiments::SweepOptions o;
+    o.outDir = out.empty() ? "runs/" + sweep.name : out;
+    o.walkBinary = (fs::path(argv[0]).parent_path() / "solo12_walk").string();
+    o.jobs = jobs;
+    o.slurm = slurm;
+    o.slurmOptions = slurmOptions;
+    std::printf("%s: %zu runs%s -> %s\n", sweep.name.c_str(), sweep.runs.size(),
+                mergeOnly ? " (merge only)" : slurm ? " as a Slurm job array" : (" on " + std::to_string(jobs) + " processes").c_str(),
+                o.outDir.c_str());
+    int failed = 0;
+    if (mergeOnly) experiments::mergeSweep(sweep, o.outDir);
+    else failed = experiments::runSweep(sweep, o);
+    std::printf("wrote %s/results.csv, results.md, the figures (*.svg) and %s.ipynb%s\n", o.outDir.c_str(), sweep.name.c_str(),
+                failed ? (" — " + std::to_string(failed) + " runs failed (see their log.txt)").c_str() : "");
+    return failed ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,109 @@
+// Sweeps: the grid and the cases, strict checking of every run, local parallel runs that resume, the
+// merged table, the figures and the notebook (executed headless).
+#include "experiments/sweep.hpp"
+#include "experiments/walk.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using experiments::Sweep;
+
+namespace {
+Sweep parse(const std::string& text) { return Sweep::parse(YAML::Load(text), "sweep.yaml"); }
+std::string errorOf(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+const std::string kData = std::string(SOLO_TEST_DATA_DIR);
+const std::string kBin = std::string(SOLO_BIN_DIR);
+}  // namespace
+
+TEST(Sweep, TheGridTimesTheCasesGivesEveryRunWithItsOverrides) {
+  const Sweep s = parse(R"(
+name: t
+base: {scenario: stand, duration: 1}
+grid: {controller.variant: [linear, footsteps], controller.solver: [ddp, ipopt]}
+cases: [{controller.ocp.friction_weight: 1}, {controller.ocp.friction_weight: 100, sim.ground.lateral_friction: 0.5}]
+)");
+  ASSERT_EQ(s.runs.size(), 8u);
+  EXPECT_EQ(s.runs[0].id, "linear_ddp_friction_weight-1");
+  EXPECT_EQ(s.runs[7].id, "footsteps_ipopt_friction_weight-100_lateral_friction-0.5");
+  EXPECT_EQ(s.axes, (std::vector<std::string>{"controller.variant", "controller.solver", "controller.ocp.friction_weight",
+                                             "sim.ground.lateral_friction"}));
+  const auto c = robot::config::parse<experiments::WalkConfig>(s.runs[7].config);
+  EXPECT_EQ(c.controller.variant, "footsteps");
+  EXPECT_EQ(c.controller.solver, "ipopt");
+  EXPECT_EQ(c.controller.ocp.frictionWeight, 100.0);
+  EXPECT_EQ(c.sim.ground.lateralFriction, 0.5);
+  EXPECT_EQ(c.duration, 1.0);
+}
+
+TEST(Sweep, BadSweepsAreNamed) {
+  EXPECT_NE(errorOf("name: t\ngird: {}\n").find("unknown key 'gird'"), std::string::npos);
+  EXPECT_NE(errorOf("base: {}\n").find("'name' is required"), std::string::npos);
+  EXPECT_NE(errorOf("name: t\nfigures: pie\n").find("figures"), std::string::npos);
+  EXPECT_NE(errorOf("name: t\ngrid: {scenario: []}\n").find("grid.scenario"), std::string::npos);
+  // a bad value in one run names the run and the full key
+  const std::string e = errorOf("name: t\ngrid: {controller.wbc.kp: [10, -1]}\n");
+  EXPECT_NE(e.find("run 'kp--1'"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'controller.wbc.kp' = -1"), std::string::npos) << e;
+  EXPECT_NE(errorOf("name: t\ncases: [{controller.solvr: ddp}]\n").find("controller.solvr"), std::string::npos);
+}
+
+TEST(Sweep, RunsInParallelProcessesResumesAndMergesWithFiguresAndANotebook) {
+  const Sweep s = Sweep::load(kData + "/tiny-sweep.yaml");
+  const std::string out = (fs::temp_directory_path() / "solo12-tests" / "sweep").string();
+  fs::remove_all(out);
+  experiments::SweepOptions o;
+  o.outDir = out;
+  o.walkBinary = kBin + "/solo12_walk";
+  o.jobs = 2;
+  o.progress = false;
+  EXPECT_EQ(experiments::runSweep(s, o), 0);
+  for (const char* f : {"results.csv", "results.md", "tiny.ipynb", "fig7-velocities-stand-ddp.svg",
+                        "fig8-top-view-stand-ddp.svg", "fig9-hind-torques-stand-ddp.svg", "linear/summary.json",
+                        "footsteps/summary.json", "linear/log.txt", "linear/metadata.json"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  }
+  std::ifstream csv(out + "/results.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    EXPECT_EQ(line.find(",not run"), std::string::npos) << line;
+  }
+  EXPECT_EQ(rows, 2);
+  EXPECT_NE(header.find("rms_forward_mps"), std::string::npos);
+  EXPECT_NE(header.find("controller.variant"), std::string::npos);
+  // resuming: nothing is run again
+  const auto stamp = fs::last_write_time(out + "/linear/summary.json");
+  EXPECT_EQ(experiments::runSweep(s, o), 0);
+  EXPECT_EQ(fs::last_write_time(out + "/linear/summary.json"), stamp);
+  // the notebook runs headless and draws its figures
+  const std::string cmd = "cd '" + out + "' && jupyter nbconvert --to notebook --execute tiny.ipynb --output executed.ipynb "
+                          "> nbconvert.log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << out << "/nbconvert.log";
+  for (const char* f : {"fig7-velocities-stand-ddp.png", "fig8-top-view-stand-ddp.png", "fig9-hind-torques-stand-ddp.png"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  }
+}
+
+TEST(Sweep, TheExportedNotebooksAreTheGeneratedOnes) {
+  // notebooks-export/ holds each shipped experiment's notebook as solo12_experiment writes it
+  for (const auto& e : fs::directory_iterator(std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps")) {
+    const Sweep s = Sweep::load(e.path().string());
+    std::ifstream f(std::string(SOLO_NOTEBOOKS_DIR) + "/" + s.name + ".ipynb");
+    ASSERT_TRUE(f) << "notebooks-export/" << s.name << ".ipynb is missing (solo12_experiment " << s.name << " --merge-only writes it)";
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, experiments::notebook(s)) << s.name;
+  }
+}
