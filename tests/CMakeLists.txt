@@ -30,3 +30,8 @@ target_compile_definitions(experiments_sweep_test PRIVATE SOLO_TEST_DATA_DIR="${
                            SOLO_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" SOLO_NOTEBOOKS_DIR="${CMAKE_SOURCE_DIR}/notebooks-export")
 add_dependencies(experiments_sweep_test solo12_walk)
 solo_add_test(wbc wbc/no_malloc_test.cpp wbc_nomalloc)
+
+# The Slurm path for real: munge, slurmctld and slurmd on localhost, a job array submitted, waited for and
+# merged (needs root; skipped otherwise).
+add_test(NAME experiments.SlurmJobArray COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test-slurm.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(experiments.SlurmJobArray PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)

@@ -65,6 +65,12 @@ std::map<std::string, std::vector<double>> readSeries(const std::string& path, c
   return out;
 }
 
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22"};
 
 /// What a run is, read from its resolved config.
@@ -149,7 +155,7 @@ void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out) {
       {"kinematic_violation_planned_m2", "planned kinematic-limit violation (m²)"},
       {"rms_forward_mps", "forward-velocity RMS error (m/s)"}};
   for (const auto& [key, name] : metrics) {
-    auto& panel = fig.addPanel(name + " vs DDP friction-penalty weight", "log10(friction penalty weight)", name);
+    auto& panel = fig.addPanel(name + " vs the DDP penalty weights", "log10 s (penalty weights: friction 10 s, kinematic 1.5 s)", name);
     SvgFigure::Series ddp{"DDP, penalty", kColors[0], {}, {}}, ipopt{"Ipopt, hard constraints", "#d62728", {}, {}, true};
     double lo = 1e9, hi = -1e9, hard = std::nan("");
     for (const RunInfo& r : runs) {
@@ -158,7 +164,7 @@ void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out) {
       if (r.config.controller.solver == "ipopt") {
         hard = v;
       } else {
-        const double w = std::log10(r.config.controller.ocp.frictionWeight);
+        const double w = std::log10(r.config.controller.ocp.frictionWeight / 10.0);
         ddp.x.push_back(w), ddp.y.push_back(v), lo = std::min(lo, w), hi = std::max(hi, w);
       }
     }
@@ -198,7 +204,7 @@ void robustnessFigures(const std::vector<RunInfo>& runs, const std::string& out)
     panel.series.push_back(s);
     const std::size_t space = name.rfind(' ');
     md << "| " << name.substr(0, space) << " | " << name.substr(space + 1) << " | " << survived << " | "
-       << (std::isnan(failed) ? std::string("none fell") : std::to_string(failed)) << " |\n";
+       << (std::isnan(failed) ? std::string("none fell") : number(failed)) << " |\n";
   }
   fig.write(out + "/robustness.svg");
 }
@@ -274,11 +280,11 @@ metrics = ['friction_violation_planned_N', 'friction_violation_applied_N', 'slip
 ddp = runs[runs.solver == 'ddp'].sort_values('friction_weight'); hard = runs[runs.solver == 'ipopt']
 fig, axes = plt.subplots(len(metrics), 1, figsize=(8, 12), sharex=True)
 for ax, m in zip(axes, metrics):
-    ax.semilogx(ddp.friction_weight, ddp[m], 'o-', label='DDP, penalty')
+    ax.semilogx(ddp.friction_weight / 10, ddp[m], 'o-', label='DDP, penalty')
     if len(hard):
         ax.axhline(hard[m].iloc[0], color='r', linestyle='--', label='Ipopt, hard constraints')
     ax.set_ylabel(m)
-axes[0].legend(); axes[-1].set_xlabel('friction penalty weight')
+axes[0].legend(); axes[-1].set_xlabel('penalty weight scale s (friction 10 s, kinematic 1.5 s)')
 save(fig, 'constraint-vs-penalty'))";
   }
   if (figures == "robustness") {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "experiments/plot.hpp"
+#include "ocp/offline.hpp"
 #include "robot/estimator.hpp"
 #include "robot/solo12.hpp"
 #include "sim/bullet_simulation.hpp"
@@ -22,7 +23,10 @@ using robot::Vector3;
 void WalkConfig::validate() const {
   using robot::config::require;
   const bool named = scenario == "forward" || scenario == "s-curve" || scenario == "stand";
-  require(named || scenario == "custom", "scenario", scenario, "forward, s-curve, stand or custom");
+  require(named || scenario == "custom" || scenario == "offline", "scenario", scenario,
+          "forward, s-curve, stand, custom or offline");
+  require(offlineScenario == "forward" || offlineScenario == "s-curve" || offlineScenario == "stand", "offline_scenario",
+          offlineScenario, "forward, s-curve or stand");
   require(scenario != "custom" || knots.size() >= 2, "knots", "at least two knots for a custom scenario");
   require(scenario == "custom" || knots.empty(), "knots", "only with scenario: custom");
   require(timeScale > 0.0, "time_scale", timeScale, "> 0");
@@ -35,7 +39,7 @@ void WalkConfig::validate() const {
 
 ocp::VelocityProfile WalkConfig::profile() const {
   std::vector<ocp::VelocityProfile::Knot> k =
-      scenario == "custom" ? knots : ocp::VelocityProfile::named(scenario).knots();
+      scenario == "custom" ? knots : ocp::VelocityProfile::named(scenario == "offline" ? offlineScenario : scenario).knots();
   for (auto& knot : k) knot.t *= timeScale;
   return ocp::VelocityProfile(k);
 }
@@ -108,14 +112,14 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                "  \"slip_per_step_m\": %.6f,\n  \"friction_violation_applied_N\": %.5f,\n  \"friction_violation_planned_N\": %.3g,\n"
                "  \"kinematic_violation_planned_m2\": %.3g,\n"
                "  \"solve_s\": {\"median\": %.6f, \"p99\": %.6f, \"max\": %.6f},\n"
-               "  \"wall_s\": %.3f,\n  \"real_time_factor\": %.3f,\n"
+               "  \"plan_deviation_m\": %.4f,\n  \"plan_deviation_end_m\": %.4f,\n  \"wall_s\": %.3f,\n  \"real_time_factor\": %.3f,\n"
                "  \"mpc_updates\": %d,\n  \"fallbacks\": {\"primary_failures\": %d, \"late\": %d, \"injected\": %d, "
                "\"ddp\": %d, \"shifted\": %d, \"exhausted\": %d, \"skipped\": %d},\n  \"qp_failures\": %d\n}\n",
                q(s.mpc).c_str(), q(command).c_str(), error.empty() ? "null" : q(error).c_str(), s.fell ? "true" : "false",
                q(s.dampingReason).c_str(), s.walkedSeconds, s.distance, s.holdStart, s.holdEnd, s.rmsForward,
                s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll, s.oscillationPitch, s.minHeight,
                s.peakTorque, s.torqueP99, s.peakFeedForward, s.slipPerStep, s.frictionViolation, s.plannedFrictionViolation,
-               s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.wallSeconds, s.realTimeFactor,
+               s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.planDeviation, s.planDeviationEnd, s.wallSeconds, s.realTimeFactor,
                st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.ddpFallbacks, st.shiftedFallbacks,
                st.planExhausted, st.skippedUpdates, st.qpFailures);
 }
@@ -143,15 +147,37 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   config.validate();
   std::filesystem::create_directories(outDir);
   robot::config::save(config, outDir + "/config.yaml");
-  const ocp::VelocityProfile profile = config.profile();
-  const double duration = config.duration > 0.0 ? config.duration : profile.duration();
-
   const robot::Model model = robot::solo12::loadModel();
+  ocp::VelocityProfile profile = config.profile();
+  const double duration = config.duration > 0.0 ? config.duration : profile.duration();
+  std::vector<Vector3> planned;  // offline: the plan's CoM position per node
+  if (config.scenario == "offline") {
+    const ocp::RobotConstants rc = ocp::RobotConstants::fromModel(model, robot::solo12::qInit());
+    const ocp::CentroidalFormulation f(config.controller.ocp, rc, ocp::Variant::Footsteps);
+    ocp::IpoptSettings settings = config.controller.ipopt;
+    settings.deadline = settings.coldDeadline = 0.0;
+    settings.options["max_iter"] = "500";
+    const double height = robot::solo12::standingConfiguration(model, robot::solo12::qInit())[2] + rc.comInBase.z();
+    if (progress) progress("planning the whole '" + config.offlineScenario + "' scenario with Ipopt...");
+    const ocp::OfflineTrajectory plan = ocp::planOffline(f, profile, ocp::parseGait(config.controller.gait), settings, height);
+    ocp::writeTrajectory(plan, outDir + "/offline", command);
+    if (!plan.plan.ok) throw std::runtime_error(std::string("the offline plan failed: ") + plan.plan.status);
+    std::vector<ocp::VelocityProfile::Knot> knots;
+    for (std::size_t k = 0; k < plan.plan.states.size(); k += 10) {
+      const ocp::Vector12& x = plan.plan.states[k];
+      const double c = std::cos(x[5]), sn = std::sin(x[5]);
+      knots.push_back({k * plan.dt, c * x[6] + sn * x[7], -sn * x[6] + c * x[7], x[11]});
+    }
+    for (std::size_t k = 0; k < plan.plan.states.size(); ++k) planned.push_back(plan.plan.states[k].head<3>());
+    profile = ocp::VelocityProfile(knots);
+    if (progress) progress(std::string("offline plan: ") + plan.plan.status + " after " + std::to_string(plan.plan.iterations) +
+                           " iterations; written to " + outDir + "/offline/");
+  }
   sim::BulletSimulation simulation(model, config.sim);
   wbc::Controller controller(model, config.controller, profile);
   WalkSummary s;
   s.mpc = controller.mpcName();
-  std::tie(s.holdStart, s.holdEnd) = holdPhase(profile, duration);
+  std::tie(s.holdStart, s.holdEnd) = holdPhase(config.profile(), duration);  // offline: the planned scenario's
 
   {
     File meta(outDir + "/metadata.json");
@@ -174,7 +200,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   double sumForward = 0.0, sumLateral = 0.0, sumYaw = 0.0;
   int holdSamples = 0;
   s.minHeight = 1e9;
-  Vector3 lastPosition = Vector3::Zero();
+  Vector3 lastPosition = Vector3::Zero(), walkStart = Vector3::Constant(std::nan(""));
   // foot slip: the contact point of each foot sphere (a radius below its centre) sliding while in contact
   robot::Data truth(model);
   const auto footIds = robot::solo12::footFrameIds(model);
@@ -233,6 +259,13 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
             if (!wasInContact[i]) ++stancePhases;
           }
           wasInContact[i] = gt.footContact[i];
+        }
+        if (!planned.empty()) {
+          const std::size_t node = std::min(planned.size() - 1, static_cast<std::size_t>(std::lround(r.walkTime / 0.02)));
+          if (walkStart.hasNaN()) walkStart = position;
+          const double d = ((position - walkStart) - (planned[node] - planned[0])).head<2>().norm();
+          s.planDeviation = std::max(s.planDeviation, d);
+          s.planDeviationEnd = d;
         }
         if (k % 10 == 0) {
           t.push_back(r.walkTime), vx.push_back(v.x()), vy.push_back(v.y()), wz.push_back(v.z());
@@ -293,7 +326,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
                    m.primaryStatus, m.primaryOk, m.primaryLate, m.injected, m.iterations, m.primarySeconds,
                    m.backupSeconds, m.frictionViolation, m.kinematicViolation);
       if (!m.injected) solve.push_back(m.primarySeconds);
-      if (m.source == wbc::PlanSource::Primary || m.source == wbc::PlanSource::Ddp) {
+      if (m.source == wbc::PlanSource::Primary) {  // the primary solver's own plans (a fallback plan is the DDP's)
         s.plannedFrictionViolation = std::max(s.plannedFrictionViolation, m.frictionViolation);
         s.plannedKinematicViolation = std::max(s.plannedKinematicViolation, m.kinematicViolation);
       }
@@ -319,6 +352,11 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   auto& p = top.addPanel("top view — " + title, "x (m)", "y (m)");
   p.equalAspect = true;
   p.series.push_back({"base", "#1f77b4", px, py});
+  if (!planned.empty() && !walkStart.hasNaN()) {  // the offline plan's CoM path, from the same start
+    SvgFigure::Series plan{"offline plan (CoM)", "#d62728", {}, {}, true};
+    for (const Vector3& c : planned) plan.x.push_back(walkStart.x() + c.x() - planned[0].x()), plan.y.push_back(walkStart.y() + c.y() - planned[0].y());
+    p.series.push_back(plan);
+  }
   top.write(outDir + "/top_view.svg");
   if (!error.empty()) throw std::runtime_error(error + " (the run folder " + outDir + " holds what was written)");
   return s;

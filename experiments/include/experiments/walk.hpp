@@ -13,7 +13,11 @@ namespace experiments {
 /// A run: the scenario, the controller and the simulation. Strict YAML (unknown keys are errors);
 /// defaults in experiments/configs/walk.yaml.
 struct WalkConfig {
-  std::string scenario = "forward";  ///< forward | s-curve | stand | custom (then `knots`)
+  std::string scenario = "forward";  ///< forward | s-curve | stand | custom (then `knots`) | offline
+  /// With scenario "offline": the named scenario planned once, whole, by the Ipopt NLP (footstep variant,
+  /// every foothold free); the walk then takes the plan's velocities (heading frame, every 0.2 s) as its
+  /// reference, and the summary reports how far the robot's path strays from the planned one.
+  std::string offlineScenario = "forward";
   std::vector<ocp::VelocityProfile::Knot> knots;  ///< the reference of a custom scenario
   double timeScale = 1.0;     ///< knot times × this (a short version of a scenario: < 1)
   double duration = 0.0;      ///< s of walking; 0: the scenario's own (last knot + 1 s)
@@ -24,13 +28,14 @@ struct WalkConfig {
   void fields(V& v) {
     v("scenario", scenario);
     v("knots", knots);
+    v("offline_scenario", offlineScenario);
     v("time_scale", timeScale);
     v("duration", duration);
     v("controller", controller);
     v("sim", sim);
   }
   void validate() const;
-  /// The reference profile of the scenario (time-scaled).
+  /// The reference profile of the scenario (time-scaled; for "offline", the planned scenario's own).
   ocp::VelocityProfile profile() const;
 };
 
@@ -51,9 +56,11 @@ struct WalkSummary {
   double torqueP99 = 0.0;           ///< 99th percentile over the walking ticks of max |τ| (peaks without the impacts)
   double slipPerStep = 0.0;         ///< mean horizontal slide of the feet's contact points per stance phase in Bullet (m)
   double frictionViolation = 0.0;   ///< largest (|f_t| − μ f_n)⁺ of the applied (Bullet) foot forces, μ of the MPC (N)
-  double plannedFrictionViolation = 0.0, plannedKinematicViolation = 0.0;  ///< of the MPC plans used (N, m²)
+  double plannedFrictionViolation = 0.0, plannedKinematicViolation = 0.0;  ///< of the primary solver's plans used (N, m²)
   double solveMedian = 0.0, solveP99 = 0.0, solveMax = 0.0;  ///< primary solver wall time per update (s)
   double wallSeconds = 0.0, realTimeFactor = 0.0;
+  double planDeviation = 0.0, planDeviationEnd = 0.0;  ///< offline: largest / final horizontal distance of the
+                                                       ///< base's displacement from the plan's CoM displacement (m)
   wbc::ControllerStats stats;
 };
 
