@@ -18,7 +18,9 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
   const int nxa = f_.nx();
   x0_ = x0;
   nodes_.assign(N + 1, Node{});
-  fzVariables_.clear();
+  rayVariables_.clear();
+  const double mu = f_.config().mu;
+  rays_ << mu, mu, -mu, -mu, mu, -mu, mu, -mu, 1.0, 1.0, 1.0, 1.0;
   n_ = m_ = 0;
   std::array<int, kFeet> current{-1, -1, -1, -1};  // foothold pair in force per foot
   for (int k = 0; k <= N; ++k) {
@@ -41,10 +43,10 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
     if (k >= 1) nd.x = n_, n_ += 12;
     if (k < N) {
       nd.u = n_;
-      for (int j = 0; j < stanceCount(c); ++j) fzVariables_.push_back(n_ + 3 * j + 2);
-      n_ += nd.nu();
+      for (int j = 0; j < nd.nl(); ++j) rayVariables_.push_back(n_ + j);
+      n_ += nd.nl();
     }
-    nd.localToGlobal.assign(nxa + nd.nu(), -1);
+    nd.localToGlobal.assign(nxa + nd.nl(), -1);
     for (int j = 0; j < 12; ++j) nd.localToGlobal[j] = nd.x >= 0 ? nd.x + j : -1;
     if (footsteps) {
       for (int i = 0; i < kFeet; ++i) {
@@ -53,14 +55,14 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
         nd.localToGlobal[13 + 2 * i] = nd.rVar[i] + 1;
       }
     }
-    for (int j = 0; j < nd.nu(); ++j) nd.localToGlobal[nxa + j] = nd.u + j;
+    for (int j = 0; j < nd.nl(); ++j) nd.localToGlobal[nxa + j] = nd.u + j;
   }
   for (int k = 0; k <= N; ++k) {
     Node& nd = nodes_[k];
     const int nc = stanceCount(nd.spec.contacts);
     if (k < N) {
       nd.dyn = m_, m_ += 12;
-      nd.fric = m_, m_ += 4 * nc;
+      nd.fric = m_, m_ += nc;
     }
     if (k >= 1) nd.kin = m_, m_ += nc;
   }
@@ -81,13 +83,13 @@ void CentroidalNlp::localPoint(const Node& nd, const double* z, StateVector& xa,
     }
   }
   u.resize(nd.nu());
-  for (int j = 0; j < nd.nu(); ++j) u[j] = z[nd.u + j];
+  for (int j = 0; j < nd.nu() / 3; ++j) u.segment<3>(3 * j) = rays_ * Eigen::Map<const Eigen::Vector4d>(z + nd.u + kRays * j);
 }
 
 void CentroidalNlp::nodeHessian(const Node& nd, const StateVector& xa, const ControlVector& u, double sigma,
                                 const double* lam, LocalMatrix& H) const {
-  const int nxa = f_.nx(), nu = nd.nu();
-  H.setZero(nxa + nu, nxa + nu);
+  const int nxa = f_.nx(), nu = nd.nu(), nl = nd.nl();
+  H.setZero(nxa + nl, nxa + nl);
   MatrixXX Hxx = MatrixXX::Zero(nxa, nxa);
   f_.trackingCost(nd.spec, xa, nullptr, &Hxx);
   f_.footholdCost(nd.spec, xa, nullptr, &Hxx);
@@ -99,15 +101,22 @@ void CentroidalNlp::nodeHessian(const Node& nd, const StateVector& xa, const Con
   }
   H.topLeftCorner(nxa, nxa) = Hxx;
   if (nu > 0) {
+    // in the forces u, then through u = G w (block diagonal, one G per stance foot)
     MatrixUU Huu = MatrixUU::Zero(nu, nu);
     f_.forceCost(nd.spec, u, nullptr, &Huu);
-    H.bottomRightCorner(nu, nu) = sigma * Huu;
     // the dynamics rows g = x⁺ − f: their Hessian is −∇²f
     const Vector12 minusLambda = -Eigen::Map<const Vector12>(lam + nd.dyn);
     MatrixUX Hux = MatrixUX::Zero(nu, nxa);
     f_.dynamicsHessian(nd.spec, minusLambda, Hux);
-    H.bottomLeftCorner(nu, nxa) = Hux;
-    H.topRightCorner(nxa, nu) = Hux.transpose();
+    for (int a = 0; a < nu / 3; ++a) {
+      const auto Hwx = (rays_.transpose() * Hux.middleRows<3>(3 * a)).eval();
+      H.block(nxa + kRays * a, 0, kRays, nxa) = Hwx;
+      H.block(0, nxa + kRays * a, nxa, kRays) = Hwx.transpose();
+      for (int b = 0; b < nu / 3; ++b) {
+        H.block<kRays, kRays>(nxa + kRays * a, nxa + kRays * b) =
+            sigma * rays_.transpose() * Huu.block<3, 3>(3 * a, 3 * b) * rays_;
+      }
+    }
   }
 }
 
@@ -128,7 +137,7 @@ void CentroidalNlp::probeSparsity() {
     StateVector xa;
     ControlVector u;
     localPoint(nd, z.data(), xa, u);
-    const int nu = nd.nu(), nloc = nxa + nu;
+    const int nu = nd.nu(), nloc = nxa + nd.nl();
     nd.jacDynamics.clear();
     nd.jacFriction.clear();
     nd.jacKinematic.clear();
@@ -141,17 +150,12 @@ void CentroidalNlp::probeSparsity() {
       f_.dynamicsDerivatives(nd.spec, xa, u, Fx, Fu);
       for (int r = 0; r < 12; ++r) {
         for (int c = 0; c < nloc; ++c) {
-          const double v = c < nxa ? Fx(r, c) : Fu(r, c - nxa);
+          const double v = c < nxa ? Fx(r, c) : (Fu.block<1, 3>(r, 3 * ((c - nxa) / kRays)) * rays_.col((c - nxa) % kRays))(0);
           if (v != 0.0 && nd.localToGlobal[c] >= 0) nd.jacDynamics.push_back({r, c, nnzJac_++});
         }
       }
-      const auto& C = f_.frictionMatrix();
-      for (int j = 0; j < nu / 3; ++j) {
-        for (int r = 0; r < 4; ++r) {
-          for (int c = 0; c < 3; ++c) {
-            if (C(r, c) != 0.0) nd.jacFriction.push_back({4 * j + r, nxa + 3 * j + c, nnzJac_++});
-          }
-        }
+      for (int j = 0; j < nu / 3; ++j) {  // f_z = Σ w
+        for (int c = 0; c < kRays; ++c) nd.jacFriction.push_back({j, nxa + kRays * j + c, nnzJac_++});
       }
     }
     if (nd.kin >= 0) {
@@ -198,11 +202,9 @@ void CentroidalNlp::coldStart(const Horizon& h) {
       x[nd.rNew[i] + 1] = h.footholds[k][i].y();
     }
     const int nc = stanceCount(nd.spec.contacts);
-    for (int j = 0; k < N && j < nc; ++j) {
-      const int v = nd.u + 3 * j;
-      x[v] = x[v + 1] = 0.0;
-      x[v + 2] = weight / nc;
-      zL[v + 2] = zU[v + 2] = 1e-3;
+    for (int j = 0; k < N && j < nd.nl(); ++j) {  // f = (0, 0, m g / n_c)
+      x[nd.u + j] = weight / nc / kRays;
+      zL[nd.u + j] = 1e-3;
     }
   }
 }
@@ -232,7 +234,7 @@ Vector3 CentroidalNlp::forceAt(const double* z, int k, int foot) const {
   if (nd.terminal || !nd.spec.contacts[foot]) return Vector3::Zero();
   int j = 0;
   for (int i = 0; i < foot; ++i) j += nd.spec.contacts[i];
-  return Eigen::Map<const Vector3>(z + nd.u + 3 * j);
+  return rays_ * Eigen::Map<const Eigen::Vector4d>(z + nd.u + kRays * j);
 }
 
 Vector3 CentroidalNlp::footholdAt(const double* z, int k, int foot) const {
@@ -258,14 +260,14 @@ bool CentroidalNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Numb
                                     Ipopt::Number* gl, Ipopt::Number* gu) {
   std::fill(xl, xl + n_, -kInfinity);
   std::fill(xu, xu + n_, kInfinity);
-  for (int i : fzVariables_) xl[i] = f_.config().fzMin, xu[i] = f_.config().fzMax;
+  for (int i : rayVariables_) xl[i] = 0.0;
   for (const Node& nd : nodes_) {
     const int nc = stanceCount(nd.spec.contacts);
     if (nd.dyn >= 0) {
       std::fill(gl + nd.dyn, gl + nd.dyn + 12, 0.0);
       std::fill(gu + nd.dyn, gu + nd.dyn + 12, 0.0);
-      std::fill(gl + nd.fric, gl + nd.fric + 4 * nc, -kInfinity);
-      std::fill(gu + nd.fric, gu + nd.fric + 4 * nc, 0.0);
+      std::fill(gl + nd.fric, gl + nd.fric + nc, f_.config().fzMin);
+      std::fill(gu + nd.fric, gu + nd.fric + nc, f_.config().fzMax);
     }
     if (nd.kin >= 0) {
       std::fill(gl + nd.kin, gl + nd.kin + nc, -kInfinity);
@@ -318,7 +320,9 @@ bool CentroidalNlp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipop
     if (nd.terminal) continue;
     gu.setZero(nd.nu());
     f_.forceCost(nd.spec, u, &gu, nullptr);
-    for (int j = 0; j < nd.nu(); ++j) grad[nd.u + j] += gu[j];
+    for (int j = 0; j < nd.nu() / 3; ++j) {
+      Eigen::Map<Eigen::Vector4d>(grad + nd.u + kRays * j) += rays_.transpose() * gu.segment<3>(3 * j);
+    }
   }
   return true;
 }
@@ -326,7 +330,6 @@ bool CentroidalNlp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipop
 bool CentroidalNlp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Index, Ipopt::Number* g) {
   StateVector xa, next;
   ControlVector u;
-  const auto& C = f_.frictionMatrix();
   for (int k = 0; k < static_cast<int>(nodes_.size()); ++k) {
     const Node& nd = nodes_[k];
     localPoint(nd, z, xa, u);
@@ -335,10 +338,7 @@ bool CentroidalNlp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::In
       f_.dynamics(nd.spec, xa, u, next);
       const int xn = nodes_[k + 1].x;
       for (int j = 0; j < 12; ++j) g[nd.dyn + j] = z[xn + j] - next[j];
-      for (int j = 0; j < nd.nu() / 3; ++j) {
-        const Eigen::Vector4d rows = C.topRows<4>() * u.segment<3>(3 * j);
-        for (int r = 0; r < 4; ++r) g[nd.fric + 4 * j + r] = rows[r];
-      }
+      for (int j = 0; j < nd.nu() / 3; ++j) g[nd.fric + j] = u[3 * j + 2];  // f_z
     }
     if (nd.kin >= 0) {
       for (int i = 0, j = 0; i < kFeet; ++i) {
@@ -369,7 +369,6 @@ bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt
   ControlVector u;
   MatrixXX Fx;
   MatrixXU Fu;
-  const auto& C = f_.frictionMatrix();
   for (const Node& nd : nodes_) {
     localPoint(nd, z, xa, u);
     if (nd.dyn >= 0) {
@@ -378,9 +377,11 @@ bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt
       Fu.resize(nxa, nd.nu());
       f_.dynamicsDerivatives(nd.spec, xa, u, Fx, Fu);
       for (const Entry& en : nd.jacDynamics) {
-        values[en.index] = -(en.localCol < nxa ? Fx(en.localRow, en.localCol) : Fu(en.localRow, en.localCol - nxa));
+        const int c = en.localCol - nxa;
+        values[en.index] = -(c < 0 ? Fx(en.localRow, en.localCol)
+                                   : (Fu.block<1, 3>(en.localRow, 3 * (c / kRays)) * rays_.col(c % kRays))(0));
       }
-      for (const Entry& en : nd.jacFriction) values[en.index] = C(en.localRow % 4, (en.localCol - nxa) % 3);
+      for (const Entry& en : nd.jacFriction) values[en.index] = 1.0;
     }
     if (nd.kin >= 0) {
       int row = -1;

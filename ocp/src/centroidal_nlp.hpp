@@ -10,6 +10,10 @@
 
 namespace ocp {
 
+/// Forces as non-negative weights of the friction pyramid's 4 edges: f = G w, G = [(±μ, ±μ, 1)], w ≥ 0 —
+/// exactly the pyramid |f_x|, |f_y| ≤ μ f_z, as variable bounds instead of 4 inequality rows with slacks.
+inline constexpr int kRays = 4;
+
 class CentroidalNlp final : public Ipopt::TNLP {
  public:
   explicit CentroidalNlp(const CentroidalFormulation& f) : f_(f) {}
@@ -24,7 +28,7 @@ class CentroidalNlp final : public Ipopt::TNLP {
   int varU(int k) const { return nodes_[k].u; }
   int varFoothold(int k, int foot) const { return nodes_[k].rNew[foot]; }  ///< pair created at touchdown node k
   int rowDynamics(int k) const { return nodes_[k].dyn; }
-  int rowFriction(int k) const { return nodes_[k].fric; }  ///< 4 rows per stance foot, foot order
+  int rowForce(int k) const { return nodes_[k].fric; }  ///< 1 row (f_min ≤ f_z ≤ f_max) per stance foot, foot order
   int rowKinematic(int k) const { return nodes_[k].kin; }  ///< 1 row per stance foot, foot order
   int numVariables() const { return n_; }
   int numConstraints() const { return m_; }
@@ -46,8 +50,8 @@ class CentroidalNlp final : public Ipopt::TNLP {
   /// The primal solution in `x` as a plan: states, footholds, contacts, forces and the reference.
   void readSolution(const Horizon& horizon, MpcSolution& s) const;
 
-  /// The centroidal state x_k (x_0 is the fixed estimate), the force of foot i at node k, the foothold of
-  /// foot i at node k, read from a primal vector.
+  /// The centroidal state x_k (x_0 is the fixed estimate), the force of foot i at node k (G w), the
+  /// foothold of foot i at node k, read from a primal vector.
   Vector12 stateAt(const double* z, int k) const;
   Vector3 forceAt(const double* z, int k, int foot) const;
   Vector3 footholdAt(const double* z, int k, int foot) const;
@@ -90,22 +94,24 @@ class CentroidalNlp final : public Ipopt::TNLP {
     int identity = -1;                  // first Jacobian entry of the identity on x_{k+1}
     std::vector<int> localToGlobal;     // local [x_aug (nx), u (nu)] → variable (−1: fixed)
     std::vector<Entry> jacDynamics, jacFriction, jacKinematic, hessian;
-    int nu() const { return terminal ? 0 : spec.nu(); }
+    int nu() const { return terminal ? 0 : spec.nu(); }      // the formulation's control: 3 per stance foot
+    int nl() const { return nu() / 3 * kRays; }             // the NLP's force variables: 4 ray weights per stance foot
   };
 
   // local evaluations of node k at the primal z
   void localPoint(const Node& node, const double* z, StateVector& xa, ControlVector& u) const;
-  using LocalMatrix = BoundedMatrix<kMaxState + kMaxControl, kMaxState + kMaxControl>;
+  using LocalMatrix = BoundedMatrix<kMaxState + kFeet * kRays, kMaxState + kFeet * kRays>;
   void nodeHessian(const Node& node, const StateVector& xa, const ControlVector& u, double sigma, const double* lam,
                    LocalMatrix& H) const;
   void probeSparsity();
+  Eigen::Matrix<double, 3, kRays> rays_;  // G
 
   const CentroidalFormulation& f_;
   Vector12 x0_ = Vector12::Zero();
   std::vector<Node> nodes_;
   int n_ = 0, m_ = 0, nnzJac_ = 0, nnzHess_ = 0;
   std::vector<int> hessRow_, hessCol_;
-  std::vector<int> fzVariables_;  // the f_z variables (bounded by f_min, f_max)
+  std::vector<int> rayVariables_;  // the ray weights (≥ 0)
   LocalMatrix Hlocal_;  // evaluation scratch (bounded: eval_* do not allocate)
 };
 

@@ -29,9 +29,9 @@ struct IpoptMpc::Impl {
   struct Previous {
     bool valid = false;
     std::vector<Vector12> x, lamDyn;
-    std::vector<FootVectors> u, r;
-    std::vector<std::array<double, kFeet>> zL, zU, lamKin;
-    std::vector<std::array<Eigen::Vector4d, kFeet>> lamFric;
+    std::vector<FootVectors> r;
+    std::vector<std::array<Eigen::Vector4d, kFeet>> w, zW;  // ray weights of the forces and their bound multipliers
+    std::vector<std::array<double, kFeet>> lamFz, lamKin;
     std::vector<Contacts> contacts, touchdown;
   } prev;
   MpcSolution solution;
@@ -45,8 +45,8 @@ struct IpoptMpc::Impl {
     for (const auto& [name, value] : settings.warmOptions) setOption(*app->Options(), name, value);  // checked
     setOption(*app->Options(), "warm_start_init_point", "no");
     nlp = new CentroidalNlp(formulation);
-    prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.u.resize(N + 1), prev.r.resize(N + 1);
-    prev.zL.resize(N + 1), prev.zU.resize(N + 1), prev.lamKin.resize(N + 1), prev.lamFric.resize(N + 1);
+    prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.w.resize(N + 1), prev.zW.resize(N + 1), prev.r.resize(N + 1);
+    prev.lamFz.resize(N + 1), prev.lamKin.resize(N + 1);
     prev.contacts.resize(N + 1), prev.touchdown.resize(N + 1);
     solution.contacts.resize(N + 1);
     solution.footholds.resize(N + 1);
@@ -84,11 +84,9 @@ struct IpoptMpc::Impl {
         if (prev.contacts[k + 1] == node.contacts) {
           for (int i = 0, j = 0; i < kFeet; ++i) {
             if (!node.contacts[i]) continue;
-            const int v = p.varU(k) + 3 * j;
-            for (int c = 0; c < 3; ++c) p.x[v + c] = prev.u[k + 1][i][c];
-            p.zL[v + 2] = prev.zL[k + 1][i];
-            p.zU[v + 2] = prev.zU[k + 1][i];
-            for (int r = 0; r < 4; ++r) p.lambda[p.rowFriction(k) + 4 * j + r] = prev.lamFric[k + 1][i][r];
+            const int v = p.varU(k) + kRays * j;
+            for (int c = 0; c < kRays; ++c) p.x[v + c] = prev.w[k + 1][i][c], p.zL[v + c] = prev.zW[k + 1][i][c];
+            p.lambda[p.rowForce(k) + j] = prev.lamFz[k + 1][i];
             ++j;
           }
         }
@@ -111,11 +109,9 @@ struct IpoptMpc::Impl {
       for (int i = 0, j = 0; i < kFeet; ++i) {
         prev.r[k][i] = p.footholdAt(p.x.data(), k, i);
         if (k < N && node.contacts[i]) {
-          const int v = p.varU(k) + 3 * j;
-          prev.u[k][i] = Vector3(p.x[v], p.x[v + 1], p.x[v + 2]);
-          prev.zL[k][i] = p.zL[v + 2];
-          prev.zU[k][i] = p.zU[v + 2];
-          for (int r = 0; r < 4; ++r) prev.lamFric[k][i][r] = p.lambda[p.rowFriction(k) + 4 * j + r];
+          const int v = p.varU(k) + kRays * j;
+          for (int c = 0; c < kRays; ++c) prev.w[k][i][c] = p.x[v + c], prev.zW[k][i][c] = p.zL[v + c];
+          prev.lamFz[k][i] = p.lambda[p.rowForce(k) + j];
         }
         if (p.rowKinematic(k) >= 0 && node.contacts[i]) prev.lamKin[k][i] = p.lambda[p.rowKinematic(k) + j];
         if (node.contacts[i]) ++j;
