@@ -241,6 +241,7 @@ void Controller::step(robot::RobotInterface& robotInterface) {
     r.mode = Mode::Damping;
   };
   if (!finite(sensors)) enterDamping("non-finite sensor reading");
+  FootVectors feetNow{};  // foot positions in W from the estimate (walking and hold)
   if (r.mode != Mode::Damping) r.mode = walkTick < 0 ? Mode::Hold : Mode::Walk;
 
   // gait: a new node every dt_mpc of walking time
@@ -273,7 +274,6 @@ void Controller::step(robot::RobotInterface& robotInterface) {
     const robot::Matrix3X& Jcom = robot::jacobianCenterOfMass(m.model, m.data, est.q);
     const Vector3 com = m.data.com, vcom = Jcom * est.v;
     robot::forwardKinematics(m.model, m.data, est.q);
-    FootVectors feetNow;
     for (int i = 0; i < 4; ++i) feetNow[i] = m.data.oMf[m.feet[i]].p;
     // velocity averaged over one gait period, for the footstep heuristic
     m.velocitySum += vcom - m.velocityRing[m.ringPos];
@@ -346,14 +346,13 @@ void Controller::step(robot::RobotInterface& robotInterface) {
     WbcInput& in = m.wbcInput;
     in.contacts = r.contacts;
     in.reference = r.reference;
-    robot::forwardKinematics(m.model, m.data, est.q);
     for (int i = 0; i < 4; ++i) {
       in.forces[i] = r.contacts[i] ? planForces[i] : Vector3::Zero();
       if (r.contacts[i]) continue;
       int elapsed = 0;  // swing nodes before this one
       while (elapsed < m.gait.nodesPerPeriod() && !m.gait.at(m.gait.nodesPerPeriod() - 1 - elapsed)[i]) ++elapsed;
       const double duration = m.gait.phaseLength(i, 0) * config_.ocp.dt;
-      if (m.previousContacts[i]) m.swing[i].start(m.data.oMf[m.feet[i]].p, duration);
+      if (m.previousContacts[i]) m.swing[i].start(feetNow[i], duration);
       // the foothold of the plan at this foot's touchdown (during the swing the plan's state keeps the old one)
       std::size_t touchdown = static_cast<std::size_t>(age);
       while (touchdown + 1 < m.plan.contacts.size() && !m.plan.contacts[touchdown][i]) ++touchdown;

@@ -97,7 +97,7 @@ class WholeBodyController {
                           const WbcInput& input);
   const WbcOutput& output() const { return out_; }
   const WbcConfig& config() const { return config_; }
-  /// Foot positions and velocities in W at the last update (from q, v).
+  /// Foot positions in W at the last update (from q).
   const FootVectors& feetPosition() const { return footPos_; }
 
  private:
