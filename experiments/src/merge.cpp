@@ -186,25 +186,32 @@ void robustnessFigures(const std::vector<RunInfo>& runs, const std::string& out)
     if (!r.ok || r.config.sim.pushes.empty()) continue;
     const auto& p = r.config.sim.pushes.front();
     const std::string dir = std::abs(p.impulse.y()) > std::abs(p.impulse.x()) ? "lateral" : "forward";
-    fell[label(r) + " " + dir][p.impulse.norm()] = r.summary.at("fell") == "true";
+    fell[label(r) + " " + dir + "@" + number(p.time) + "s"][p.impulse.norm()] = r.summary.at("fell") == "true";
   }
-  SvgFigure fig;
-  auto& panel = fig.addPanel("survived (1) or fell (0) after a push at a given impulse", "impulse (N·s)", "survived");
+  std::map<std::string, std::map<std::string, double>> largest;  // push case → MPC → largest survived impulse
+  std::set<std::string> mpcs;
   std::ofstream md(out + "/largest-survived-push.md");
-  md << "| MPC | push | largest survived impulse (N·s) | smallest impulse that made it fall |\n|---|---|---|---|\n";
-  int c = 0;
+  md << "| MPC | push (direction @ simulation time) | largest survived impulse (N·s) | smallest impulse that made it fall |\n|---|---|---|---|\n";
   for (const auto& [name, levels] : fell) {
-    SvgFigure::Series s{name, kColors[c++ % 8], {}, {}};
     double survived = 0.0, failed = std::nan("");
     for (const auto& [impulse, f] : levels) {
-      s.x.push_back(impulse), s.y.push_back(f ? 0.0 : 1.0);
       if (!f && std::isnan(failed)) survived = impulse;
       if (f && std::isnan(failed)) failed = impulse;
     }
-    panel.series.push_back(s);
-    const std::size_t space = name.rfind(' ');
+    const std::size_t space = name.find(' ');
+    largest[name.substr(space + 1)][name.substr(0, space)] = survived;
+    mpcs.insert(name.substr(0, space));
     md << "| " << name.substr(0, space) << " | " << name.substr(space + 1) << " | " << survived << " | "
        << (std::isnan(failed) ? std::string("none fell") : number(failed)) << " |\n";
+  }
+  SvgFigure fig;
+  auto& panel = fig.addPanel("largest survived push per MPC (1: " + *mpcs.begin() + " … in alphabetical order)", "MPC", "N·s");
+  int c = 0;
+  for (const auto& [push, byMpc] : largest) {
+    SvgFigure::Series s{push, kColors[c++ % 8], {}, {}};
+    int x = 1;
+    for (const std::string& m : mpcs) s.x.push_back(x++), s.y.push_back(byMpc.count(m) ? byMpc.at(m) : 0.0);
+    panel.series.push_back(s);
   }
   fig.write(out + "/robustness.svg");
 }
@@ -288,13 +295,20 @@ axes[0].legend(); axes[-1].set_xlabel('penalty weight scale s (friction 10 s, ki
 save(fig, 'constraint-vs-penalty'))";
   }
   if (figures == "robustness") {
-    return R"(# the largest survived push per MPC
-fig, ax = plt.subplots(figsize=(8, 4))
-for (variant, solver), g in runs.groupby(['variant', 'solver']):
+    return R"(# the largest survived push per MPC, direction and gait phase (before the first fall)
+runs['survived'] = ~runs.fell.astype(str).str.lower().eq('true')
+def largest(g):
     g = g.sort_values('push_impulse')
-    ax.plot(g.push_impulse, 1 - g.fell.astype(str).str.lower().eq('true').astype(int), 'o-', label=f'{variant}-{solver}')
-ax.set_xlabel('impulse (N·s)'); ax.set_ylabel('survived'); ax.legend()
-save(fig, 'robustness'))";
+    fell = g[~g.survived]
+    below = g[g.push_impulse < fell.push_impulse.min()] if len(fell) else g
+    return below.push_impulse.max() if len(below) else 0.0
+table = (runs.assign(mpc=runs.variant + '-' + runs.solver, push=runs.push_direction + ' at ' + runs.push_time.astype(str) + ' s')
+         .groupby(['mpc', 'push']).apply(largest).unstack())
+fig, ax = plt.subplots(figsize=(9, 4))
+table.plot.bar(ax=ax, rot=0)
+ax.set_ylabel('largest survived impulse (N·s)'); ax.set_xlabel('')
+save(fig, 'robustness')
+table)";
   }
   return "# no figure set for this sweep";
 }
@@ -344,13 +358,22 @@ void mergeSweep(const Sweep& sweep, const std::string& outDir) {
     info.id = run.id;
     info.dir = outDir + "/" + run.id;
     info.config = robot::config::parse<WalkConfig>(run.config, run.id);
+    std::string impulse = "0", direction, time;  // the first push, if any: size, direction, simulation time
+    if (!info.config.sim.pushes.empty()) {
+      const auto& p = info.config.sim.pushes.front();
+      impulse = number(p.impulse.norm());
+      direction = std::abs(p.impulse.y()) > std::abs(p.impulse.x()) ? "lateral" : "forward";
+      time = number(p.time);
+    }
     Row row = {{"id", run.id},
                {"scenario", info.config.scenario},
                {"variant", info.config.controller.variant},
                {"solver", info.config.controller.solver},
-               {"friction_weight", std::to_string(info.config.controller.ocp.frictionWeight)},
+               {"friction_weight", number(info.config.controller.ocp.frictionWeight)},
                {"compensation", info.config.controller.wbc.compensation ? "true" : "false"},
-               {"push_impulse", info.config.sim.pushes.empty() ? "0" : std::to_string(info.config.sim.pushes.front().impulse.norm())}};
+               {"push_impulse", impulse},
+               {"push_direction", direction},
+               {"push_time", time}};
     for (const auto& [key, value] : run.overrides) row.emplace_back(key, value);
     const std::string path = info.dir + "/summary.json";
     if (fs::exists(path)) {

@@ -113,9 +113,9 @@ void SvgFigure::write(const std::string& path) const {
       for (std::size_t i = 0; i < n; i += stride) {
         if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) svg << X(s.x[i]) << ',' << Y(s.y[i]) << ' ';
       }
-      svg << "\"/>\n<line x1=\"" << left + pw - 150 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << left + pw - 125
+      svg << "\"/>\n<line x1=\"" << left + pw - 190 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << left + pw - 165
           << "\" y2=\"" << legendY - 4 << "\" stroke=\"" << s.color << "\" stroke-width=\"2\""
-          << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/><text x=\"" << left + pw - 120 << "\" y=\"" << legendY
+          << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/><text x=\"" << left + pw - 160 << "\" y=\"" << legendY
           << "\">" << escape(s.label) << "</text>\n";
       legendY += 16;
     }
