@@ -143,7 +143,7 @@ void writeHeader(std::FILE* f) {
 }  // namespace
 
 WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const std::string& command,
-                    const std::function<void(const std::string&)>& progress) {
+                    const std::function<void(const std::string&)>& progress, const std::atomic<bool>* stop) {
   config.validate();
   std::filesystem::create_directories(outDir);
   robot::config::save(config, outDir + "/config.yaml");
@@ -211,6 +211,9 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   const auto wall0 = std::chrono::steady_clock::now();
   try {
     for (long k = 0; k < ticks; ++k) {
+      if (stop && stop->load()) {
+        throw std::runtime_error("interrupted at t = " + std::to_string(static_cast<double>(k) * dt) + " s");
+      }
       controller.step(simulation);
       const wbc::TickRecord& r = controller.record();
       const sim::GroundTruth& gt = simulation.groundTruth();

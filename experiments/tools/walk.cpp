@@ -2,11 +2,18 @@
 //   solo12_walk [--config FILE.yaml] [--scenario forward|s-curve|stand] [--variant linear|nonlinear|footsteps]
 //               [--solver ddp|ipopt] [--out DIR]
 // Command-line choices override the config file (defaults: experiments/configs/walk.yaml).
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
 
 #include "experiments/walk.hpp"
+
+namespace {
+std::atomic<bool> stopRequested{false};
+void requestStop(int) { stopRequested = true; }  // the run ends at the next tick, its files complete
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string configPath = std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/walk.yaml", scenario, variant, solver, out;
@@ -34,10 +41,15 @@ int main(int argc, char** argv) {
     std::printf("walking '%s' with the %s-%s MPC (%s mode); run folder %s\n", config.scenario.c_str(),
                 config.controller.variant.c_str(), config.controller.solver.c_str(), config.controller.mpcMode.c_str(),
                 out.c_str());
-    const auto s = experiments::runWalk(config, out, command, [](const std::string& line) {
-      std::printf("  %s\n", line.c_str());
-      std::fflush(stdout);
-    });
+    std::signal(SIGINT, requestStop);
+    std::signal(SIGTERM, requestStop);
+    const auto s = experiments::runWalk(
+        config, out, command,
+        [](const std::string& line) {
+          std::printf("  %s\n", line.c_str());
+          std::fflush(stdout);
+        },
+        &stopRequested);
     std::printf("%s: %s, hold phase %.1f–%.1f s: forward RMS %.3f m/s, oscillation ±%.3f m/s; torque p99 %.2f, peak %.2f N·m;\n"
                 "MPC median %.2f ms, p99 %.2f ms; fallbacks: %d DDP, %d shifted; %.1fx real time\n"
                 "wrote %s/{config.yaml,timeseries.csv,mpc.csv,summary.json,velocities.svg,top_view.svg}\n",

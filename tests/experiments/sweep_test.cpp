@@ -97,6 +97,22 @@ TEST(Sweep, RunsInParallelProcessesResumesAndMergesWithFiguresAndANotebook) {
   }
 }
 
+TEST(Sweep, ARunWhoseProcessFailsIsCountedAndMergedAsNotRun) {
+  const Sweep s = Sweep::load(kData + "/tiny-sweep.yaml");
+  const std::string out = (fs::temp_directory_path() / "solo12-tests" / "sweep-failing").string();
+  fs::remove_all(out);
+  experiments::SweepOptions o;
+  o.outDir = out;
+  o.walkBinary = "/bin/false";  // exits 1 and writes no summary
+  o.progress = false;
+  EXPECT_EQ(experiments::runSweep(s, o), 2);
+  std::ifstream csv(out + "/results.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("not run"), std::string::npos);
+  o.walkBinary = "/nonexistent/solo12_walk";
+  EXPECT_THROW(experiments::runSweep(s, o), std::runtime_error);
+}
+
 TEST(Sweep, TheExportedNotebooksAreTheGeneratedOnes) {
   // notebooks-export/ holds each shipped experiment's notebook as solo12_experiment writes it
   for (const auto& e : fs::directory_iterator(std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps")) {

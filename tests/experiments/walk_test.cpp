@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -150,6 +151,28 @@ TEST(ClosedLoop, TheRunFolderHoldsEveryFile) {
   const auto again = robot::config::load<WalkConfig>(dir + "/config.yaml");
   EXPECT_EQ(robot::config::toYaml(again), robot::config::toYaml(config));
   EXPECT_FALSE(s.fell);
+}
+
+TEST(ClosedLoop, ARunStoppedMidwayKeepsWhatItWrote) {
+  // stopped after 1.2 s (as on SIGINT): the error is raised, and the files hold the ticks run so far
+  WalkConfig config;
+  config.scenario = "stand";
+  const std::string dir = runFolder("stopped");
+  std::filesystem::remove_all(dir);
+  std::atomic<bool> stop{false};
+  int seconds = 0;
+  EXPECT_THROW(experiments::runWalk(config, dir, "test", [&](const std::string&) { stop = ++seconds >= 1; }, &stop),
+               std::runtime_error);
+  std::ifstream summary(dir + "/summary.json");
+  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"error\": \"interrupted at t = 1.0"), std::string::npos) << text;
+  std::ifstream series(dir + "/timeseries.csv");
+  int rows = -1;
+  for (std::string line; std::getline(series, line);) ++rows;
+  EXPECT_EQ(rows, 1000);
+  for (const char* f : {"config.yaml", "metadata.json", "mpc.csv", "velocities.svg", "top_view.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  }
 }
 
 TEST(WalkConfig, BadInputIsNamed) {

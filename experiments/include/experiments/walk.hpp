@@ -1,5 +1,6 @@
 #pragma once
 // The main job: one closed-loop walk of the Solo-12 in Bullet with a chosen MPC, written to a run folder.
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -68,8 +69,11 @@ struct WalkSummary {
 /// timeseries.csv (one row per tick),
 /// mpc.csv (one row per MPC update), summary.json, velocities.svg and top_view.svg. Files are flushed
 /// as the run goes and the summary is written even when the run fails midway (with its error), then
-/// the error is rethrown. `progress` (if set) receives a line about once per simulated second.
+/// the error is rethrown. `progress` (if set) receives a line about once per simulated second. When
+/// `stop` (if set) becomes true the run ends at the next tick as if it had failed ("interrupted at t =
+/// ..."): the command line sets it on SIGINT / SIGTERM.
 WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const std::string& command = "",
-                    const std::function<void(const std::string&)>& progress = {});
+                    const std::function<void(const std::string&)>& progress = {},
+                    const std::atomic<bool>* stop = nullptr);
 
 }  // namespace experiments
