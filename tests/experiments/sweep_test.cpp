@@ -113,6 +113,50 @@ TEST(Sweep, ARunWhoseProcessFailsIsCountedAndMergedAsNotRun) {
   EXPECT_THROW(experiments::runSweep(s, o), std::runtime_error);
 }
 
+// Every shipped experiment on a short run (its first runs, a shortened walk): run, merge, and its notebook
+// executed headless, drawing the figures of its figure set.
+class ShippedExperiment : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedExperiment, RunsShortAndItsNotebookDrawsItsFigures) {
+  Sweep s = Sweep::load(std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps/" + GetParam() + ".yaml");
+  const std::size_t keep = s.figures == "penalty" ? s.runs.size() : std::min<std::size_t>(s.runs.size(), 4);
+  s.runs.resize(keep);
+  for (auto& run : s.runs) {
+    auto c = robot::config::parse<experiments::WalkConfig>(run.config);
+    c.duration = 1.5;  // long enough for the robustness pushes (at 1.57 s of simulation time)
+    run.config = robot::config::toYaml(c);
+  }
+  const std::string out = (fs::temp_directory_path() / "solo12-tests" / ("short-" + GetParam())).string();
+  fs::remove_all(out);
+  experiments::SweepOptions o;
+  o.outDir = out;
+  o.walkBinary = kBin + "/solo12_walk";
+  o.jobs = 1;
+  o.progress = false;
+  ASSERT_EQ(experiments::runSweep(s, o), 0);
+  const std::string cmd = "cd '" + out + "' && jupyter nbconvert --to notebook --execute " + s.name +
+                          ".ipynb --output executed.ipynb > nbconvert.log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << out << "/nbconvert.log";
+  std::vector<std::string> figures;
+  if (s.figures == "reproduction") figures = {"fig7-velocities-forward-ddp", "fig8-top-view-forward-ddp", "fig9-hind-torques-forward-ddp"};
+  if (s.figures == "compensation") figures = {"fig4-compensation"};
+  if (s.figures == "penalty") figures = {"constraint-vs-penalty"};
+  if (s.figures == "robustness") figures = {"robustness"};
+  for (const std::string& f : figures) {
+    EXPECT_TRUE(fs::exists(out + "/" + f + ".png")) << f << ".png (the notebook)";
+    EXPECT_TRUE(fs::exists(out + "/" + f + ".svg")) << f << ".svg (the experiment command)";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sweeps, ShippedExperiment,
+                         ::testing::Values("reproduction", "compensation", "constraint-vs-penalty", "robustness",
+                                           "payload-and-friction", "offline"),
+                         [](const auto& p) {
+                           std::string n = p.param;
+                           for (char& c : n) c = c == '-' ? '_' : c;
+                           return n;
+                         });
+
 TEST(Sweep, TheExportedNotebooksAreTheGeneratedOnes) {
   // notebooks-export/ holds each shipped experiment's notebook as solo12_experiment writes it
   for (const auto& e : fs::directory_iterator(std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps")) {
