@@ -351,7 +351,6 @@ runs)"));
 
 void mergeSweep(const Sweep& sweep, const std::string& outDir) {
   std::vector<RunInfo> runs;
-  std::vector<Row> rows;
   std::vector<std::string> header;
   for (const SweepRun& run : sweep.runs) {
     RunInfo info;
@@ -391,7 +390,6 @@ void mergeSweep(const Sweep& sweep, const std::string& outDir) {
       if (std::find(header.begin(), header.end(), k) == header.end()) header.push_back(k);
     }
     if (info.summary.count("error") && !info.summary["error"].empty()) info.ok = false;
-    rows.push_back(row);
     runs.push_back(info);
   }
   {

@@ -81,7 +81,7 @@ std::pair<double, double> holdPhase(const ocp::VelocityProfile& p, double end) {
 
 class File {
  public:
-  explicit File(const std::string& path) : f_(std::fopen(path.c_str(), "w")), path_(path) {
+  explicit File(const std::string& path) : f_(std::fopen(path.c_str(), "w")) {
     if (!f_) throw std::runtime_error("cannot write '" + path + "'");
   }
   ~File() {
@@ -92,7 +92,6 @@ class File {
 
  private:
   std::FILE* f_;
-  std::string path_;
 };
 
 void writeSummary(const WalkSummary& s, const std::string& path, const std::string& command, const std::string& error) {
