@@ -83,44 +83,49 @@ struct RunInfo {
 
 std::string label(const RunInfo& r) { return r.config.controller.variant + "-" + r.config.controller.solver; }
 
+// Every `stride`-th sample of x (for figures of whole runs).
+std::vector<double> every(const std::vector<double>& x, std::size_t stride) {
+  std::vector<double> out;
+  for (std::size_t k = 0; k < x.size(); k += stride) out.push_back(x[k]);
+  return out;
+}
+
 void reproductionFigures(const std::vector<RunInfo>& runs, const std::string& out) {
   std::map<std::string, std::vector<const RunInfo*>> groups;  // by scenario and solver
   for (const RunInfo& r : runs) {
     if (r.ok) groups[r.config.scenario + "-" + r.config.controller.solver].push_back(&r);
   }
+  const char* names[3] = {"forward velocity (m/s)", "lateral velocity (m/s)", "yaw rate (rad/s)"};
+  const char* cols[3] = {"vx", "vy", "wz"};
+  const char* refs[3] = {"ref_vx", "ref_vy", "ref_wz"};
+  const char* joints[3] = {"HAA", "HFE", "KFE"};
   for (const auto& [key, group] : groups) {
-    SvgFigure fig7;
-    const char* names[3] = {"forward velocity (m/s)", "lateral velocity (m/s)", "yaw rate (rad/s)"};
-    const char* cols[3] = {"vx", "vy", "wz"};
-    const char* refs[3] = {"ref_vx", "ref_vy", "ref_wz"};
-    SvgFigure fig8(700, 600);
+    SvgFigure fig7, fig8(700, 600), fig9(900, 220);
+    for (int p = 0; p < 3; ++p) fig7.addPanel(std::string(names[p]) + " (Fig. 7) — " + key, "walking time (s)", names[p]);
     auto& top = fig8.addPanel("top view (Fig. 8) — " + key, "x (m)", "y (m)");
     top.equalAspect = true;
-    SvgFigure fig9(900, 220);
-    for (int p = 0; p < 3; ++p) {
-      auto& panel = fig7.addPanel(std::string(names[p]) + " (Fig. 7) — " + key, "walking time (s)", names[p]);
-      for (std::size_t i = 0; i < group.size(); ++i) {
-        auto d = readSeries(group[i]->dir + "/timeseries.csv", {"walk_t", cols[p], refs[p]});
-        if (i == 0) panel.series.push_back({"reference", "#d62728", d["walk_t"], d[refs[p]], true});
-        panel.series.push_back({label(*group[i]), kColors[i % 8], d["walk_t"], d[cols[p]]});
-      }
-    }
-    const char* joints[3] = {"HAA", "HFE", "KFE"};
     for (int j = 0; j < 3; ++j) {
-      auto& panel = fig9.addPanel(std::string("hind-right ") + joints[j] + " torque (Fig. 9) — " + key,
-                                  "walking time (s)", "N·m");
-      for (std::size_t i = 0; i < group.size(); ++i) {
-        auto d = readSeries(group[i]->dir + "/timeseries.csv", {"walk_t", "tau_" + std::to_string(9 + j)}, 1);
-        SvgFigure::Series s{label(*group[i]), kColors[i % 8], {}, {}};
-        for (std::size_t k = 0; k < d["walk_t"].size(); ++k) {  // one second at top speed
-          if (d["walk_t"][k] >= 4.5 && d["walk_t"][k] < 5.0) s.x.push_back(d["walk_t"][k]), s.y.push_back(d["tau_" + std::to_string(9 + j)][k]);
-        }
-        panel.series.push_back(s);
-      }
+      fig9.addPanel(std::string("hind-right ") + joints[j] + " torque (Fig. 9) — " + key, "walking time (s)", "N·m");
     }
-    for (std::size_t i = 0; i < group.size(); ++i) {
-      auto d = readSeries(group[i]->dir + "/timeseries.csv", {"x", "y"});
-      top.series.push_back({label(*group[i]), kColors[i % 8], d["x"], d["y"]});
+    for (std::size_t i = 0; i < group.size(); ++i) {  // each run's series read once
+      auto d = readSeries(group[i]->dir + "/timeseries.csv",
+                          {"walk_t", "vx", "vy", "wz", "ref_vx", "ref_vy", "ref_wz", "x", "y", "tau_9", "tau_10", "tau_11"}, 1);
+      const std::string name = label(*group[i]);
+      const std::vector<double> t = every(d["walk_t"], 10);
+      for (int p = 0; p < 3; ++p) {
+        auto& panel = fig7.panel(p);
+        if (i == 0) panel.series.push_back({"reference", "#d62728", t, every(d[refs[p]], 10), true});
+        panel.series.push_back({name, kColors[i % 8], t, every(d[cols[p]], 10)});
+      }
+      top.series.push_back({name, kColors[i % 8], every(d["x"], 10), every(d["y"], 10)});
+      for (int j = 0; j < 3; ++j) {  // half a second at top speed, every tick
+        SvgFigure::Series s{name, kColors[i % 8], {}, {}};
+        const std::vector<double>& tau = d["tau_" + std::to_string(9 + j)];
+        for (std::size_t k = 0; k < d["walk_t"].size(); ++k) {
+          if (d["walk_t"][k] >= 4.5 && d["walk_t"][k] < 5.0) s.x.push_back(d["walk_t"][k]), s.y.push_back(tau[k]);
+        }
+        fig9.panel(j).series.push_back(s);
+      }
     }
     fig7.write(out + "/fig7-velocities-" + key + ".svg");
     fig8.write(out + "/fig8-top-view-" + key + ".svg");
@@ -132,16 +137,15 @@ void compensationFigures(const std::vector<RunInfo>& runs, const std::string& ou
   SvgFigure fig;
   const char* names[3] = {"forward velocity (m/s)", "roll (rad)", "pitch (rad)"};
   const char* cols[3] = {"vx", "roll", "pitch"};
-  for (int p = 0; p < 3; ++p) {
-    auto& panel = fig.addPanel(std::string(names[p]) + " with and without f_comp (Fig. 4)", "walking time (s)", names[p]);
-    int c = 0;
-    for (const RunInfo& r : runs) {
-      if (!r.ok) continue;
-      auto d = readSeries(r.dir + "/timeseries.csv", {"walk_t", cols[p], "ref_vx"});
-      if (p == 0 && c == 0) panel.series.push_back({"reference", "#d62728", d["walk_t"], d["ref_vx"], true});
-      panel.series.push_back({std::string(r.config.controller.wbc.compensation ? "with" : "without") + " f_comp (" + label(r) + ")",
-                              kColors[c++ % 8], d["walk_t"], d[cols[p]]});
-    }
+  for (int p = 0; p < 3; ++p) fig.addPanel(std::string(names[p]) + " with and without f_comp (Fig. 4)", "walking time (s)", names[p]);
+  int c = 0;
+  for (const RunInfo& r : runs) {
+    if (!r.ok) continue;
+    auto d = readSeries(r.dir + "/timeseries.csv", {"walk_t", "vx", "roll", "pitch", "ref_vx"});
+    if (c == 0) fig.panel(0).series.push_back({"reference", "#d62728", d["walk_t"], d["ref_vx"], true});
+    const std::string name = std::string(r.config.controller.wbc.compensation ? "with" : "without") + " f_comp (" + label(r) + ")";
+    for (int p = 0; p < 3; ++p) fig.panel(p).series.push_back({name, kColors[c % 8], d["walk_t"], d[cols[p]]});
+    ++c;
   }
   fig.write(out + "/fig4-compensation.svg");
 }
@@ -156,25 +160,21 @@ void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out) {
       {"rms_forward_mps", "forward-velocity RMS error (m/s)"}};
   for (const auto& [key, name] : metrics) {
     auto& panel = fig.addPanel(name + " vs the DDP penalty weights", "log10 s (penalty weights: friction 10 s, kinematic 1.5 s)", name);
-    SvgFigure::Series ddp{"DDP, penalty", kColors[0], {}, {}}, ipopt{"Ipopt, hard constraints", "#d62728", {}, {}, true};
-    double lo = 1e9, hi = -1e9, hard = std::nan("");
+    std::vector<std::pair<double, double>> ddp;  // (log10 s, value), sorted by s
+    double hard = std::nan("");
     for (const RunInfo& r : runs) {
       if (!r.ok || !r.summary.count(key)) continue;
       const double v = std::atof(r.summary.at(key).c_str());
-      if (r.config.controller.solver == "ipopt") {
-        hard = v;
-      } else {
-        const double w = std::log10(r.config.controller.ocp.frictionWeight / 10.0);
-        ddp.x.push_back(w), ddp.y.push_back(v), lo = std::min(lo, w), hi = std::max(hi, w);
-      }
+      if (r.config.controller.solver == "ipopt") hard = v;
+      else ddp.emplace_back(std::log10(r.config.controller.ocp.frictionWeight / 10.0), v);
     }
-    std::vector<std::size_t> order(ddp.x.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ddp.x[a] < ddp.x[b]; });
-    SvgFigure::Series sorted{ddp.label, ddp.color, {}, {}};
-    for (std::size_t i : order) sorted.x.push_back(ddp.x[i]), sorted.y.push_back(ddp.y[i]);
-    panel.series.push_back(sorted);
-    if (std::isfinite(hard) && lo <= hi) ipopt.x = {lo, hi}, ipopt.y = {hard, hard}, panel.series.push_back(ipopt);
+    std::sort(ddp.begin(), ddp.end());
+    SvgFigure::Series penalty{"DDP, penalty", kColors[0], {}, {}};
+    for (const auto& [w, v] : ddp) penalty.x.push_back(w), penalty.y.push_back(v);
+    panel.series.push_back(penalty);
+    if (std::isfinite(hard) && !ddp.empty()) {
+      panel.series.push_back({"Ipopt, hard constraints", "#d62728", {ddp.front().first, ddp.back().first}, {hard, hard}, true});
+    }
   }
   fig.write(out + "/constraint-vs-penalty.svg");
 }

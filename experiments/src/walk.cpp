@@ -153,12 +153,9 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   if (config.scenario == "offline") {
     const ocp::RobotConstants rc = ocp::RobotConstants::fromModel(model, robot::solo12::qInit());
     const ocp::CentroidalFormulation f(config.controller.ocp, rc, ocp::Variant::Footsteps);
-    ocp::IpoptSettings settings = config.controller.ipopt;
-    settings.deadline = settings.coldDeadline = 0.0;
-    settings.options["max_iter"] = "500";
-    const double height = robot::solo12::standingConfiguration(model, robot::solo12::qInit())[2] + rc.comInBase.z();
+    const ocp::IpoptSettings settings = ocp::offlineSettings(config.controller.ipopt);
     if (progress) progress("planning the whole '" + config.offlineScenario + "' scenario with Ipopt...");
-    const ocp::OfflineTrajectory plan = ocp::planOffline(f, profile, ocp::parseGait(config.controller.gait), settings, height);
+    const ocp::OfflineTrajectory plan = ocp::planOffline(f, profile, ocp::parseGait(config.controller.gait), settings, rc.comHeight);
     ocp::writeTrajectory(plan, outDir + "/offline", command);
     if (!plan.plan.ok) throw std::runtime_error(std::string("the offline plan failed: ") + plan.plan.status);
     std::vector<ocp::VelocityProfile::Knot> knots;

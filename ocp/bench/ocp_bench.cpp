@@ -41,7 +41,7 @@ Recording record(Variant variant, int horizon, bool ipopt = false) {
   const VelocityProfile profile = VelocityProfile::named("forward");
   Recording rec;
   testing_support::runOnCentroidalPlant(
-      mpc, f, constants(), 0.2176 + 0.0155 + constants().comInBase.z(),
+      mpc, f, constants(), constants().comHeight,
       static_cast<int>(std::lround(profile.duration() / config.dt)), [&](int k) { return profile.at(k * config.dt); },
       [&](const testing_support::LoopStep& step) {
         rec.inputs.push_back(step.input);
@@ -156,10 +156,8 @@ void BM_OfflinePlan(benchmark::State& st) {
   const CentroidalFormulation f(OcpConfig{}, constants(), Variant::Footsteps);
   const VelocityProfile profile = N == 500 ? VelocityProfile::named("forward")
                                            : VelocityProfile({{0, 0, 0, 0}, {N * 0.02 - 1.0, 0.5, 0.0, 0.3}});
-  IpoptSettings settings;
-  settings.deadline = 0.0;
-  settings.options["max_iter"] = "500";
-  const double h = 0.2176 + 0.0155 + constants().comInBase.z();
+  const IpoptSettings settings = offlineSettings();
+  const double h = constants().comHeight;
   int iterations = 0;
   bool ok = true;
   for (auto _ : st) {

@@ -33,6 +33,7 @@ RobotConstants RobotConstants::fromModel(const robot::Model& model, const Eigen:
   out.inertia = robot::centroidalCompositeInertia(model, data, q);  // base at the identity: base frame
   out.mass = data.mass;
   out.comInBase = data.com;
+  out.comHeight = robot::solo12::standingConfiguration(model, qj)[2] + out.comInBase.z();
   out.gravity = -model.gravity.z();
   // The "shoulder" of the heuristic and of the kinematic limit is the point above where the foot stands
   // with the leg vertical (q = 0: the foot's x, y, at the HAA joint's height), not the HAA joint itself,

@@ -10,6 +10,12 @@
 
 namespace ocp {
 
+IpoptSettings offlineSettings(IpoptSettings base) {
+  base.deadline = base.coldDeadline = 0.0;
+  base.options["max_iter"] = "500";
+  return base;
+}
+
 OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProfile& profile, GaitType gaitType,
                               const IpoptSettings& settings, double height) {
   const auto start = std::chrono::steady_clock::now();

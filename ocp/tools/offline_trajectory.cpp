@@ -29,13 +29,10 @@ int main(int argc, char** argv) {
     const RobotConstants rc = RobotConstants::fromModel(model, robot::solo12::qInit());
     const CentroidalFormulation f(OcpConfig{}, rc, parseVariant(variant));
     const VelocityProfile profile = VelocityProfile::named(scenario);
-    const double height = robot::solo12::standingConfiguration(model, robot::solo12::qInit())[2] + rc.comInBase.z();
-    IpoptSettings settings;
-    settings.deadline = 0.0;
-    settings.options["max_iter"] = "500";
+    const IpoptSettings settings = offlineSettings();
     std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(),
                 static_cast<int>(profile.duration() / f.config().dt), variant.c_str());
-    const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, height);
+    const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, rc.comHeight);
     std::printf("%s after %d iterations, %.2f s%s\n", t.plan.status, t.plan.iterations, t.plan.solveSeconds,
                 t.plan.ok ? "; the friction and kinematic constraints hold as hard constraints" : " (no valid plan)");
     writeTrajectory(t, out, command);

@@ -24,6 +24,27 @@ std::string errorOf(const std::string& text) {
 }
 const std::string kData = std::string(SOLO_TEST_DATA_DIR);
 const std::string kBin = std::string(SOLO_BIN_DIR);
+
+/// An empty run folder for a test.
+std::string freshFolder(const std::string& name) {
+  const std::string out = (fs::temp_directory_path() / "solo12-tests" / name).string();
+  fs::remove_all(out);
+  return out;
+}
+experiments::SweepOptions options(const std::string& out, const std::string& walkBinary, int jobs = 1) {
+  experiments::SweepOptions o;
+  o.outDir = out;
+  o.walkBinary = walkBinary;
+  o.jobs = jobs;
+  o.progress = false;
+  return o;
+}
+/// Executes the sweep's notebook headless in its folder (log in nbconvert.log); the shell's status.
+int executeNotebook(const std::string& out, const std::string& name) {
+  const std::string cmd = "cd '" + out + "' && jupyter nbconvert --to notebook --execute " + name +
+                          ".ipynb --output executed.ipynb > nbconvert.log 2>&1";
+  return std::system(cmd.c_str());
+}
 }  // namespace
 
 TEST(Sweep, TheGridTimesTheCasesGivesEveryRunWithItsOverrides) {
@@ -60,13 +81,8 @@ TEST(Sweep, BadSweepsAreNamed) {
 
 TEST(Sweep, RunsInParallelProcessesResumesAndMergesWithFiguresAndANotebook) {
   const Sweep s = Sweep::load(kData + "/tiny-sweep.yaml");
-  const std::string out = (fs::temp_directory_path() / "solo12-tests" / "sweep").string();
-  fs::remove_all(out);
-  experiments::SweepOptions o;
-  o.outDir = out;
-  o.walkBinary = kBin + "/solo12_walk";
-  o.jobs = 2;
-  o.progress = false;
+  const std::string out = freshFolder("sweep");
+  experiments::SweepOptions o = options(out, kBin + "/solo12_walk", 2);
   EXPECT_EQ(experiments::runSweep(s, o), 0);
   for (const char* f : {"results.csv", "results.md", "tiny.ipynb", "fig7-velocities-stand-ddp.svg",
                         "fig8-top-view-stand-ddp.svg", "fig9-hind-torques-stand-ddp.svg", "linear/summary.json",
@@ -89,9 +105,7 @@ TEST(Sweep, RunsInParallelProcessesResumesAndMergesWithFiguresAndANotebook) {
   EXPECT_EQ(experiments::runSweep(s, o), 0);
   EXPECT_EQ(fs::last_write_time(out + "/linear/summary.json"), stamp);
   // the notebook runs headless and draws its figures
-  const std::string cmd = "cd '" + out + "' && jupyter nbconvert --to notebook --execute tiny.ipynb --output executed.ipynb "
-                          "> nbconvert.log 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << out << "/nbconvert.log";
+  ASSERT_EQ(executeNotebook(out, "tiny"), 0) << "see " << out << "/nbconvert.log";
   for (const char* f : {"fig7-velocities-stand-ddp.png", "fig8-top-view-stand-ddp.png", "fig9-hind-torques-stand-ddp.png"}) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   }
@@ -99,12 +113,8 @@ TEST(Sweep, RunsInParallelProcessesResumesAndMergesWithFiguresAndANotebook) {
 
 TEST(Sweep, ARunWhoseProcessFailsIsCountedAndMergedAsNotRun) {
   const Sweep s = Sweep::load(kData + "/tiny-sweep.yaml");
-  const std::string out = (fs::temp_directory_path() / "solo12-tests" / "sweep-failing").string();
-  fs::remove_all(out);
-  experiments::SweepOptions o;
-  o.outDir = out;
-  o.walkBinary = "/bin/false";  // exits 1 and writes no summary
-  o.progress = false;
+  const std::string out = freshFolder("sweep-failing");
+  experiments::SweepOptions o = options(out, "/bin/false");  // exits 1 and writes no summary
   EXPECT_EQ(experiments::runSweep(s, o), 2);
   std::ifstream csv(out + "/results.csv");
   const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
@@ -126,17 +136,9 @@ TEST_P(ShippedExperiment, RunsShortAndItsNotebookDrawsItsFigures) {
     c.duration = 1.5;  // long enough for the robustness pushes (at 1.57 s of simulation time)
     run.config = robot::config::toYaml(c);
   }
-  const std::string out = (fs::temp_directory_path() / "solo12-tests" / ("short-" + GetParam())).string();
-  fs::remove_all(out);
-  experiments::SweepOptions o;
-  o.outDir = out;
-  o.walkBinary = kBin + "/solo12_walk";
-  o.jobs = 1;
-  o.progress = false;
-  ASSERT_EQ(experiments::runSweep(s, o), 0);
-  const std::string cmd = "cd '" + out + "' && jupyter nbconvert --to notebook --execute " + s.name +
-                          ".ipynb --output executed.ipynb > nbconvert.log 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << "see " << out << "/nbconvert.log";
+  const std::string out = freshFolder("short-" + GetParam());
+  ASSERT_EQ(experiments::runSweep(s, options(out, kBin + "/solo12_walk")), 0);
+  ASSERT_EQ(executeNotebook(out, s.name), 0) << "see " << out << "/nbconvert.log";
   std::vector<std::string> figures;
   if (s.figures == "reproduction") figures = {"fig7-velocities-forward-ddp", "fig8-top-view-forward-ddp", "fig9-hind-torques-forward-ddp"};
   if (s.figures == "compensation") figures = {"fig4-compensation"};

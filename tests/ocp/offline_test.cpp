@@ -13,9 +13,7 @@ TEST(Offline, AWholeScenarioIsPlannedOnceWithHardConstraintsAndWrittenOut) {
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
   // 4 s: standing up to 0.5 m/s and back
   const VelocityProfile profile({{0.0, 0.0, 0.0, 0.0}, {1.5, 0.5, 0.0, 0.3}, {3.0, 0.0, 0.0, 0.0}});
-  IpoptSettings settings;
-  settings.deadline = 0.0;
-  const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, soloComHeight());
+  const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, offlineSettings(), soloComHeight());
   const MpcSolution& p = t.plan;
   ASSERT_TRUE(p.ok) << p.status;
   const int N = 200;

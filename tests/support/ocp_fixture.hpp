@@ -11,13 +11,7 @@ inline const ocp::RobotConstants& soloConstants() {
 }
 
 /// The standing CoM height above flat ground at q_init.
-inline double soloComHeight() {
-  static const double h = [] {
-    const robot::Model m = robot::solo12::loadModel();
-    return robot::solo12::standingConfiguration(m, robot::solo12::qInit())[2] + soloConstants().comInBase.z();
-  }();
-  return h;
-}
+inline double soloComHeight() { return soloConstants().comHeight; }
 
 /// Feet under the shoulders on flat ground, for a CoM at (x, y) with heading yaw.
 inline ocp::FootVectors feetUnderShoulders(double x, double y, double yaw, double height) {

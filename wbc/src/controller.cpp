@@ -90,7 +90,6 @@ struct Controller::Impl {
     dtControl = c.estimator.dt;
     ticksPerNode = static_cast<int>(std::lround(c.ocp.dt / dtControl));
     holdTicks = static_cast<long>(std::lround(c.hold / dtControl));
-    nominalHeight = robot::solo12::standingConfiguration(m, qInit)[2] + constants.comInBase.z();
     if (c.solver == "ipopt") {
       primary = std::make_unique<ocp::IpoptMpc>(formulation, c.ipopt);
       if (c.fallback) backup = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
@@ -187,7 +186,7 @@ struct Controller::Impl {
   std::uniform_real_distribution<double> uniform{0.0, 1.0};
   std::unique_ptr<ocp::CentroidalMpc> primary, backup;
 
-  double dtControl = 0.001, nominalHeight = 0.0;
+  double dtControl = 0.001;
   int ticksPerNode = 20;
   long holdTicks = 0, tick = 0;
   int node = -1;
@@ -289,7 +288,7 @@ void Controller::step(robot::RobotInterface& robotInterface) {
       in.velocity = m.velocitySum / static_cast<double>(m.ringCount);
       in.velocity.z() = 0.0;
       in.reference = r.reference;
-      in.height = m.nominalHeight;
+      in.height = m.constants.comHeight;
       ++stats_.mpcUpdates;
       if (config_.mpcMode == "sync") {
         MpcRecord rec;

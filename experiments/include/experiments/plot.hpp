@@ -21,7 +21,9 @@ class SvgFigure {
   };
 
   explicit SvgFigure(double width = 900, double panelHeight = 260) : width_(width), panelHeight_(panelHeight) {}
+  /// A new panel below the others (the reference holds until the next addPanel: use panel(i) then).
   Panel& addPanel(std::string title, std::string xlabel, std::string ylabel);
+  Panel& panel(std::size_t i) { return panels_.at(i); }
   /// Writes the figure; throws std::runtime_error naming the file if it cannot be written.
   void write(const std::string& path) const;
 

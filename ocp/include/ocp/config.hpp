@@ -78,6 +78,7 @@ struct RobotConstants {
   /// at q = 0: (±0.1946, ±0.14695) from the base origin), at the HAA height.
   std::array<Vector3, kFeet> shoulders{};
   Vector3 comInBase = Vector3::Zero();     ///< CoM in the base frame at the nominal posture (m)
+  double comHeight = 0.0;                  ///< CoM above flat ground, standing on four feet at the nominal posture (m)
   double gravity = 9.81;                   ///< |g| (m/s²)
 
   /// From the model at joints qj (the walking posture q_init by default).

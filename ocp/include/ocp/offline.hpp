@@ -14,6 +14,9 @@ struct OfflineTrajectory {
   double dt = 0.02;
 };
 
+/// `base` for a whole-scenario solve: no wall-clock deadline, up to 500 iterations.
+IpoptSettings offlineSettings(IpoptSettings base = {});
+
 /// Plans `profile` (from rest at the origin, the CoM at `height`, feet under the shoulders) over
 /// N = duration / Δt nodes with the formulation's variant (footsteps: every foothold free), cold-started
 /// from the reference and the heuristic footholds, solved by Ipopt with `settings` (no warm start).
