@@ -22,17 +22,28 @@ using robot::Vector3;
 
 void WalkConfig::validate() const {
   using robot::config::require;
-  const bool named = scenario == "forward" || scenario == "s-curve" || scenario == "stand";
-  require(named || scenario == "custom" || scenario == "offline", "scenario", scenario,
-          "forward, s-curve, stand, custom or offline");
-  require(offlineScenario == "forward" || offlineScenario == "s-curve" || offlineScenario == "stand", "offline_scenario",
-          offlineScenario, "forward, s-curve or stand");
+  const auto isNamed = [](const std::string& n) { return n == "forward" || n == "s-curve" || n == "stand" || n == "turn"; };
+  require(isNamed(scenario) || scenario == "custom" || scenario == "offline", "scenario", scenario,
+          "forward, s-curve, stand, turn, custom or offline");
+  require(isNamed(offlineScenario), "offline_scenario", offlineScenario, "forward, s-curve, stand or turn");
   require(scenario != "custom" || knots.size() >= 2, "knots", "at least two knots for a custom scenario");
   require(scenario == "custom" || knots.empty(), "knots", "only with scenario: custom");
-  require(timeScale > 0.0, "time_scale", timeScale, "> 0");
-  require(duration >= 0.0, "duration", duration, ">= 0 s");
+  for (std::size_t i = 1; i < knots.size(); ++i) {
+    require(knots[i].t > knots[i - 1].t, "knots[" + std::to_string(i) + "].t", knots[i].t,
+            "after the previous knot's t = " + std::to_string(knots[i - 1].t));
+  }
+  require(timeScale > 0.0 && timeScale <= 100.0, "time_scale", timeScale, "in (0, 100]");
+  require(duration >= 0.0 && duration <= 3600.0, "duration", duration, "in [0, 3600] s");
+  require(profile().duration() <= 3600.0, "time_scale", timeScale, "such that the scenario lasts at most 3600 s");
   controller.validate();
   sim.validate();
+  if (controller.gait == "static") {
+    const ocp::VelocityProfile reference = profile();
+    for (const auto& k : reference.knots()) {
+      require(k.vx == 0.0 && k.vy == 0.0 && k.wz == 0.0, "controller.gait", controller.gait,
+              "trot or walk for a moving reference ('static' keeps every foot down: standing only)");
+    }
+  }
   robot::config::require(std::abs(sim.controlPeriod - controller.estimator.dt) < 1e-12, "sim.control_period",
                          sim.controlPeriod, "equal to controller.estimator.dt");
 }
@@ -62,21 +73,43 @@ double percentile(std::vector<double> v, double p) {
   return i + 1 < v.size() ? (1.0 - f) * v[i] + f * v[i + 1] : v[i];
 }
 
-// The longest stretch of knots at the maximum forward velocity.
-std::pair<double, double> holdPhase(const ocp::VelocityProfile& p, double end) {
+double component(const ocp::VelocityProfile::Knot& k, int c) { return c == 0 ? k.vx : c == 1 ? k.vy : k.wz; }
+
+// Component c of the reference: commanded or not, its peak, and its hold phase (see ComponentTracking).
+ComponentTracking holdPhase(const ocp::VelocityProfile& p, int c, double end) {
   const auto& k = p.knots();
-  double vmax = -1e9;
-  for (const auto& knot : k) vmax = std::max(vmax, knot.vx);
-  double best0 = 0.0, best1 = 0.0;
+  ComponentTracking t;
+  for (const auto& knot : k) {
+    if (std::abs(component(knot, c)) > std::abs(t.peak)) t.peak = component(knot, c);
+  }
+  t.commanded = std::abs(t.peak) > 1e-9;
+  t.holdEnd = end;
+  if (!t.commanded) return t;
+  const double peak = std::abs(t.peak);
+  double best = -1.0;
   for (std::size_t i = 0; i < k.size(); ++i) {
-    if (std::abs(k[i].vx - vmax) > 1e-9) continue;
+    const double v = component(k[i], c);
+    if (std::abs(std::abs(v) - peak) > 1e-9) continue;
     std::size_t j = i;
-    while (j + 1 < k.size() && std::abs(k[j + 1].vx - vmax) < 1e-9) ++j;
-    const double t1 = j + 1 == k.size() ? end : k[j].t;
-    if (t1 - k[i].t > best1 - best0) best0 = k[i].t, best1 = t1;
+    while (j + 1 < k.size() && std::abs(component(k[j + 1], c) - v) < 1e-9) ++j;
+    const double t1 = std::min(end, j + 1 == k.size() ? end : k[j].t);
+    if (t1 - k[i].t > best) best = t1 - k[i].t, t.holdStart = k[i].t, t.holdEnd = t1;
     i = j;
   }
-  return {best0, std::min(best1, end)};
+  return t;
+}
+
+std::string describeCommand(const std::array<ComponentTracking, 3>& tracking) {
+  const char* names[3] = {"v_x", "v_y", "w_z"};
+  const char* units[3] = {"m/s", "m/s", "rad/s"};
+  std::string text;
+  for (int c = 0; c < 3; ++c) {
+    if (!tracking[c].commanded) continue;
+    char item[64];
+    std::snprintf(item, sizeof item, "%s%s up to %+.2f %s", text.empty() ? "" : ", ", names[c], tracking[c].peak, units[c]);
+    text += item;
+  }
+  return text.empty() ? "standing still" : text;
 }
 
 class File {
@@ -102,8 +135,21 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
     return o + "\"";
   };
   const auto& st = s.stats;
+  std::string tracking = "{";
+  const char* names[3] = {"vx", "vy", "wz"};
+  for (int c = 0; c < 3; ++c) {
+    const ComponentTracking& t = s.tracking[c];
+    char item[256];
+    std::snprintf(item, sizeof item,
+                  "%s\"%s\": {\"commanded\": %s, \"peak\": %.4f, \"hold_phase_s\": [%.3f, %.3f], \"rms_hold\": %.5f, "
+                  "\"rms_walk\": %.5f}",
+                  c ? ", " : "", names[c], t.commanded ? "true" : "false", t.peak, t.holdStart, t.holdEnd, t.rmsHold, t.rmsWalk);
+    tracking += item;
+  }
+  tracking += "}";
   std::fprintf(f.get(),
-               "{\n  \"mpc\": %s,\n  \"command\": %s,\n  \"error\": %s,\n  \"fell\": %s,\n  \"damping_reason\": %s,\n"
+               "{\n  \"mpc\": %s,\n  \"command\": %s,\n  \"error\": %s,\n  \"commanded\": %s,\n  \"tracking\": %s,\n"
+               "  \"fell\": %s,\n  \"damping_reason\": %s,\n"
                "  \"walked_s\": %.4f,\n  \"distance_m\": %.4f,\n  \"hold_phase_s\": [%.3f, %.3f],\n"
                "  \"rms_forward_mps\": %.5f,\n  \"rms_lateral_mps\": %.5f,\n  \"rms_yaw_rate_radps\": %.5f,\n"
                "  \"oscillation_forward_mps\": %.5f,\n  \"oscillation_roll_rad\": %.5f,\n  \"oscillation_pitch_rad\": %.5f,\n"
@@ -111,14 +157,16 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                "  \"slip_per_step_m\": %.6f,\n  \"friction_violation_applied_N\": %.5f,\n  \"friction_violation_planned_N\": %.3g,\n"
                "  \"kinematic_violation_planned_m2\": %.3g,\n"
                "  \"solve_s\": {\"median\": %.6f, \"p99\": %.6f, \"max\": %.6f},\n"
+               "  \"solve_model_s\": {\"median\": %.6f, \"p99\": %.6f},\n"
                "  \"plan_deviation_m\": %.4f,\n  \"plan_deviation_end_m\": %.4f,\n  \"wall_s\": %.3f,\n  \"real_time_factor\": %.3f,\n"
                "  \"mpc_updates\": %d,\n  \"fallbacks\": {\"primary_failures\": %d, \"late\": %d, \"injected\": %d, "
                "\"ddp\": %d, \"shifted\": %d, \"exhausted\": %d, \"skipped\": %d},\n  \"qp_failures\": %d\n}\n",
-               q(s.mpc).c_str(), q(command).c_str(), error.empty() ? "null" : q(error).c_str(), s.fell ? "true" : "false",
+               q(s.mpc).c_str(), q(command).c_str(), error.empty() ? "null" : q(error).c_str(), q(s.commanded).c_str(),
+               tracking.c_str(), s.fell ? "true" : "false",
                q(s.dampingReason).c_str(), s.walkedSeconds, s.distance, s.holdStart, s.holdEnd, s.rmsForward,
                s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll, s.oscillationPitch, s.minHeight,
                s.peakTorque, s.torqueP99, s.peakFeedForward, s.slipPerStep, s.frictionViolation, s.plannedFrictionViolation,
-               s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.planDeviation, s.planDeviationEnd, s.wallSeconds, s.realTimeFactor,
+               s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.solveModelMedian, s.solveModelP99, s.planDeviation, s.planDeviationEnd, s.wallSeconds, s.realTimeFactor,
                st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.ddpFallbacks, st.shiftedFallbacks,
                st.planExhausted, st.skippedUpdates, st.qpFailures);
 }
@@ -173,7 +221,14 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   wbc::Controller controller(model, config.controller, profile);
   WalkSummary s;
   s.mpc = controller.mpcName();
-  std::tie(s.holdStart, s.holdEnd) = holdPhase(config.profile(), duration);  // offline: the planned scenario's
+  {
+    const ocp::VelocityProfile commanded = config.profile();  // offline: the planned scenario's
+    for (int c = 0; c < 3; ++c) s.tracking[c] = holdPhase(commanded, c, duration);
+    s.commanded = describeCommand(s.tracking);
+    int lead = 0;
+    while (lead < 2 && !s.tracking[lead].commanded && (s.tracking[1].commanded || s.tracking[2].commanded)) ++lead;
+    s.holdStart = s.tracking[lead].holdStart, s.holdEnd = s.tracking[lead].holdEnd;
+  }
 
   {
     File meta(outDir + "/metadata.json");
@@ -193,8 +248,9 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   const double dt = config.sim.controlPeriod, mu = config.controller.ocp.mu;
   const long ticks = std::lround((config.controller.hold + duration) / dt);
   std::vector<double> t, vx, vy, wz, rvx, rvy, rwz, px, py, holdVx, holdRoll, holdPitch, tickTorque;
-  double sumForward = 0.0, sumLateral = 0.0, sumYaw = 0.0;
-  int holdSamples = 0;
+  std::array<double, 3> sumHold{}, sumWalk{};
+  std::array<int, 3> nHold{};
+  int walkSamples = 0;
   s.minHeight = 1e9;
   Vector3 lastPosition = Vector3::Zero(), walkStart = Vector3::Constant(std::nan(""));
   // foot slip: the contact point of each foot sphere (a radius below its centre) sliding while in contact
@@ -224,10 +280,12 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
       std::fprintf(f, "%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%s",
                    r.time, r.walkTime, wbc::toString(r.mode), r.reference.vx, r.reference.vy, r.reference.wz, ve.x(),
                    ve.y(), ve.z(), v.x(), v.y(), v.z(), position.x(), position.y(), position.z(), rpy.x(), rpy.y(), rpy.z(),
-                   r.planAge, wbc::toString(r.qpStatus));
+                   r.planAge, r.mode == wbc::Mode::Walk ? wbc::toString(r.qpStatus) : "");
       for (bool c : r.contacts) std::fprintf(f, ",%d", c ? 1 : 0);
       for (const auto* forces : {&r.mpcForces, &r.forces, &r.compensation, &gt.footForces, &r.feet, &r.feetTarget}) {
-        for (const Vector3& fi : *forces) std::fprintf(f, ",%.4f,%.4f,%.4f", fi.x(), fi.y(), fi.z());
+        for (const Vector3& fi : *forces) {
+          for (int a = 0; a < 3; ++a) std::isfinite(fi[a]) ? std::fprintf(f, ",%.4f", fi[a]) : std::fprintf(f, ",");
+        }
       }
       const robot::JointVector qMeasured = r.estimate.q.tail<12>();
       for (const robot::JointVector* j : {&qMeasured, &r.command.q, &gt.torques, &r.command.tau}) {
@@ -271,11 +329,16 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
           rvx.push_back(r.reference.vx), rvy.push_back(r.reference.vy), rwz.push_back(r.reference.wz);
           px.push_back(position.x()), py.push_back(position.y());
         }
+        const Vector3 trackingError = v - Vector3(r.reference.vx, r.reference.vy, r.reference.wz);
+        ++walkSamples;
+        for (int c = 0; c < 3; ++c) {
+          sumWalk[c] += trackingError[c] * trackingError[c];
+          if (r.walkTime >= s.tracking[c].holdStart && r.walkTime < s.tracking[c].holdEnd) {
+            sumHold[c] += trackingError[c] * trackingError[c];
+            ++nHold[c];
+          }
+        }
         if (r.walkTime >= s.holdStart && r.walkTime < s.holdEnd) {
-          sumForward += std::pow(v.x() - r.reference.vx, 2);
-          sumLateral += std::pow(v.y() - r.reference.vy, 2);
-          sumYaw += std::pow(v.z() - r.reference.wz, 2);
-          ++holdSamples;
           holdVx.push_back(v.x()), holdRoll.push_back(rpy.x()), holdPitch.push_back(rpy.y());
         }
       }
@@ -300,10 +363,12 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   s.realTimeFactor = (s.walkedSeconds + config.controller.hold) / std::max(1e-9, s.wallSeconds);
   s.stats = controller.stats();
   s.dampingReason = s.stats.dampingReason;
-  if (holdSamples > 0) {
-    s.rmsForward = std::sqrt(sumForward / holdSamples);
-    s.rmsLateral = std::sqrt(sumLateral / holdSamples);
-    s.rmsYawRate = std::sqrt(sumYaw / holdSamples);
+  for (int c = 0; c < 3; ++c) {
+    if (nHold[c] > 0) s.tracking[c].rmsHold = std::sqrt(sumHold[c] / nHold[c]);
+    if (walkSamples > 0) s.tracking[c].rmsWalk = std::sqrt(sumWalk[c] / walkSamples);
+  }
+  s.rmsForward = s.tracking[0].rmsHold, s.rmsLateral = s.tracking[1].rmsHold, s.rmsYawRate = s.tracking[2].rmsHold;
+  if (!holdVx.empty()) {
     auto half = [](const std::vector<double>& x) {
       const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
       return 0.5 * (*hi - *lo);
@@ -315,16 +380,17 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   s.slipPerStep = stancePhases > 0 ? slip / stancePhases : 0.0;
 
   // the solver log
-  std::vector<double> solve;
+  std::vector<double> solve, solveModel;
   {
     File mpc(outDir + "/mpc.csv");
-    std::fprintf(mpc.get(), "t,source,primary_status,primary_ok,late,injected,iterations,primary_s,backup_s,"
-                            "friction_violation_N,kinematic_violation_m2\n");
+    std::fprintf(mpc.get(), "t,available_t,source,primary_status,primary_ok,late,injected,iterations,primary_model_s,"
+                            "backup_model_s,primary_wall_s,backup_wall_s,friction_violation_N,kinematic_violation_m2\n");
     for (const wbc::MpcRecord& m : controller.mpcLog()) {
-      std::fprintf(mpc.get(), "%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.4g,%.4g\n", m.time, wbc::toString(m.source),
-                   m.primaryStatus, m.primaryOk, m.primaryLate, m.injected, m.iterations, m.primarySeconds,
-                   m.backupSeconds, m.frictionViolation, m.kinematicViolation);
-      if (!m.injected) solve.push_back(m.primarySeconds);
+      std::fprintf(mpc.get(), "%.3f,%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.6f,%.4g,%.4g\n", m.time, m.available,
+                   wbc::toString(m.source), m.primaryStatus, m.primaryOk, m.primaryLate, m.injected, m.iterations,
+                   m.primaryModelSeconds, m.backupModelSeconds, m.primarySeconds, m.backupSeconds, m.frictionViolation,
+                   m.kinematicViolation);
+      if (!m.injected) solve.push_back(m.primarySeconds), solveModel.push_back(m.primaryModelSeconds);
       if (m.source == wbc::PlanSource::Primary) {  // the primary solver's own plans (a fallback plan is the DDP's)
         s.plannedFrictionViolation = std::max(s.plannedFrictionViolation, m.frictionViolation);
         s.plannedKinematicViolation = std::max(s.plannedKinematicViolation, m.kinematicViolation);
@@ -333,6 +399,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   }
   s.solveMedian = percentile(solve, 0.5), s.solveP99 = percentile(solve, 0.99);
   s.solveMax = solve.empty() ? 0.0 : *std::max_element(solve.begin(), solve.end());
+  s.solveModelMedian = percentile(solveModel, 0.5), s.solveModelP99 = percentile(solveModel, 0.99);
   series.flush();
   writeSummary(s, outDir + "/summary.json", command, error);
 

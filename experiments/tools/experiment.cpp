@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <string>
@@ -20,7 +21,34 @@ int main(int argc, char** argv) {
   bool slurm = false, mergeOnly = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--jobs" && i + 1 < argc) jobs = std::atoi(argv[++i]);
+    if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: %s NAME|FILE.yaml [--jobs N] [--slurm] [--slurm-options OPTS] [--out DIR] [--merge-only]\n"
+          "Runs a sweep of closed-loop walks in parallel processes (or a Slurm job array), merged into\n"
+          "results.csv / results.md with SVG figures and a notebook. An interrupted sweep resumes.\n"
+          "  NAME               a shipped sweep (experiments/configs/sweeps/NAME.yaml) or a sweep file\n"
+          "  --jobs N           parallel processes (default: the number of cores)\n"
+          "  --slurm            submit a Slurm job array and wait for it (sbatch --wait)\n"
+          "  --slurm-options O  extra sbatch options\n"
+          "  --out DIR          output folder (default runs/NAME)\n"
+          "  --merge-only       merge the runs already there, run nothing\n"
+          "The shipped sweeps:",
+          argv[0]);
+      for (const auto& e : fs::directory_iterator(std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps")) {
+        std::printf(" %s", e.path().stem().c_str());
+      }
+      std::printf("\n");
+      return 0;
+    }
+    if (a == "--jobs" && i + 1 < argc) {
+      char* end = nullptr;
+      const long n = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || n < 1 || n > 1024) {
+        std::fprintf(stderr, "error: --jobs '%s': must be a whole number in [1, 1024]\n", argv[i]);
+        return 2;
+      }
+      jobs = static_cast<int>(n);
+    }
     else if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--slurm") slurm = true;
     else if (a == "--slurm-options" && i + 1 < argc) slurmOptions = argv[++i];
@@ -28,7 +56,7 @@ int main(int argc, char** argv) {
     else if (which.empty() && a[0] != '-') which = a;
     else {
       std::fprintf(stderr, "usage: %s NAME|FILE.yaml [--jobs N] [--slurm] [--slurm-options OPTS] [--out DIR] [--merge-only]\n"
-                           "(unknown or incomplete argument '%s')\n", argv[0], a.c_str());
+                           "(unknown or incomplete argument '%s'; --help for more)\n", argv[0], a.c_str());
       return 2;
     }
   }

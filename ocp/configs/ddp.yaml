@@ -7,3 +7,6 @@ regularization_max: 1.0e9
 regularization_factor: 10
 accept_step: 0.1            # Armijo fraction of the expected decrease
 min_step: 0.0009765625      # smallest line-search step (2^-10)
+time_model:              # declared compute time of an update, setup + per_iteration × iterations (s):
+  setup: 2.5e-4          #   what a simulated run takes it to cost (footstep MPC in the closed loop,
+  per_iteration: 4.0e-5  #   Xeon 2.6 GHz, one core)

@@ -1,6 +1,10 @@
 # The Ipopt MPC (ocp::IpoptSettings). Options keep Ipopt's own names; one Ipopt rejects is an error.
-deadline: 0.015          # s of wall time per warm-started update (the MPC period is 0.02 s); 0: none
+deadline: 0.015          # s per warm-started update (the MPC period is 0.02 s); 0: none. Model clock: an
+                         #   iteration budget from time_model; wall clock (real-time runs): a time limit
 cold_deadline: 0.1       # s for a cold start (first update, after a failure): it seeds the warm starts
+time_model:              # declared compute time of an update, setup + per_iteration × iterations (s)
+  setup: 2.5e-3          #   (footstep MPC in the closed loop, Xeon 2.6 GHz, one core: MUMPS analysis,
+  per_iteration: 2.4e-3  #   evaluations; then each iteration)
 warm_start: true         # start from the previous solution shifted one node, primal and dual
 options:
   tol: 1e-6

@@ -17,6 +17,12 @@ Variant parseVariant(const std::string& name) {
   throw std::invalid_argument("unknown MPC variant '" + name + "' (known: linear, nonlinear, footsteps)");
 }
 
+SolveClock parseSolveClock(const std::string& name) {
+  if (name == "model") return SolveClock::Model;
+  if (name == "wall") return SolveClock::Wall;
+  throw std::invalid_argument("unknown solve clock '" + name + "' (known: model, wall)");
+}
+
 std::string variantName(Variant v) {
   switch (v) {
     case Variant::Linear: return "linear";

@@ -8,9 +8,11 @@ GaitType parseGait(const std::string& name) {
   if (name == "static") return GaitType::Static;
   if (name == "trot") return GaitType::Trot;
   if (name == "walk") return GaitType::Walk;
-  if (name == "pace") return GaitType::Pace;
-  if (name == "bound") return GaitType::Bound;
-  throw std::invalid_argument("unknown gait '" + name + "' (known: static, trot, walk, pace, bound)");
+  if (name == "pace" || name == "bound") {
+    throw std::invalid_argument("gait '" + name + "' is not offered: with this MPC and WBC the robot falls within a second "
+                                "(measured); known: static, trot, walk");
+  }
+  throw std::invalid_argument("unknown gait '" + name + "' (known: static, trot, walk)");
 }
 
 GaitSchedule::GaitSchedule(GaitType type, int n) : type_(type) {
@@ -26,8 +28,6 @@ GaitSchedule::GaitSchedule(GaitType type, int n) : type_(type) {
   switch (type) {
     case GaitType::Static: break;
     case GaitType::Trot: swing(0, h, {FR, HL}), swing(h, n, {FL, HR}); break;
-    case GaitType::Pace: swing(0, h, {FR, HR}), swing(h, n, {FL, HL}); break;
-    case GaitType::Bound: swing(0, h, {HL, HR}), swing(h, n, {FL, FR}); break;
     case GaitType::Walk: swing(0, q, {FL}), swing(q, 2 * q, {HR}), swing(2 * q, 3 * q, {FR}), swing(3 * q, n, {HL}); break;
   }
 }

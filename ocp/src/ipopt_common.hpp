@@ -2,6 +2,7 @@
 // Helpers shared by the Ipopt users of ocp/ (internal).
 #include <coin/IpIpoptApplication.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -10,7 +11,7 @@
 namespace ocp {
 
 inline const char* statusName(Ipopt::ApplicationReturnStatus s, bool deadline) {
-  if (s == Ipopt::User_Requested_Stop && deadline) return "deadline";
+  if (deadline) return "deadline";  // (stopped by the callback, or by the model clock's iteration budget)
   switch (s) {
     case Ipopt::Solve_Succeeded: return "success";
     case Ipopt::Solved_To_Acceptable_Level: return "acceptable";
@@ -37,7 +38,12 @@ inline void setOption(Ipopt::OptionsList& options, const std::string& name, cons
   const long asInt = std::strtol(value.c_str(), &end, 10);
   if (end && *end == '\0' && !value.empty() && options.SetIntegerValue(name, static_cast<Ipopt::Index>(asInt))) return;
   const double asNumber = std::strtod(value.c_str(), &end);
-  if (end && *end == '\0' && !value.empty() && options.SetNumericValue(name, asNumber)) return;
+  if (end && *end == '\0' && !value.empty()) {
+    if (!std::isfinite(asNumber)) {
+      throw robot::config::ConfigError("Ipopt option '" + name + "' = '" + value + "': must be a finite number");
+    }
+    if (options.SetNumericValue(name, asNumber)) return;
+  }
   if (options.SetStringValue(name, value)) return;
   throw robot::config::ConfigError("Ipopt option '" + name + "' = '" + value +
                                    "' was rejected by Ipopt (unknown name, wrong type or out of range)");

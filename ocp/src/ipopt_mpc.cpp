@@ -21,6 +21,8 @@ std::mutex& ipoptMutex() {
 struct IpoptMpc::Impl {
   const CentroidalFormulation& f;
   IpoptSettings settings;
+  SolveClock clock;
+  int maxIter = 3000;  // Ipopt's max_iter of the options
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<CentroidalNlp> nlp;
   Horizon horizon;
@@ -36,12 +38,13 @@ struct IpoptMpc::Impl {
   } prev;
   MpcSolution solution;
 
-  Impl(const CentroidalFormulation& formulation, const IpoptSettings& s)
-      : f(formulation), settings(s), N(formulation.config().horizon) {
+  Impl(const CentroidalFormulation& formulation, const IpoptSettings& s, SolveClock c)
+      : f(formulation), settings(s), clock(c), N(formulation.config().horizon) {
     settings.validate();
     app = new Ipopt::IpoptApplication(false);
     for (const auto& [name, value] : settings.options) setOption(*app->Options(), name, value);
     if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
+    app->Options()->GetIntegerValue("max_iter", maxIter, "");  // (accepted by Ipopt above)
     for (const auto& [name, value] : settings.warmOptions) setOption(*app->Options(), name, value);  // checked
     setOption(*app->Options(), "warm_start_init_point", "no");
     nlp = new CentroidalNlp(formulation);
@@ -69,10 +72,15 @@ struct IpoptMpc::Impl {
     p.coldStart(horizon);
     p.initialiseDuals = settings.warmStart && prev.valid;
     if (!p.initialiseDuals) return;
+    // the previous plan on the branch of x0's yaw (a heading that crossed ±π since then)
+    const double yawOffset = yawUnwrapOffset(horizon.xref[0][5], prev.x[1][5]);
     for (int k = 0; k <= N; ++k) {
       const int from = std::min(k + 1, N);  // the node of the previous horizon at the same time
       const NodeSpec& node = horizon.nodes[k];
-      if (p.varX(k) >= 0) std::copy(prev.x[from].data(), prev.x[from].data() + 12, p.x.begin() + p.varX(k));
+      if (p.varX(k) >= 0) {
+        std::copy(prev.x[from].data(), prev.x[from].data() + 12, p.x.begin() + p.varX(k));
+        p.x[p.varX(k) + 5] += yawOffset;
+      }
       for (int i = 0; i < kFeet; ++i) {
         if (p.varFoothold(k, i) >= 0 && k + 1 <= N && prev.touchdown[k + 1][i]) {
           p.x[p.varFoothold(k, i)] = prev.r[k + 1][i].x();
@@ -134,16 +142,24 @@ struct IpoptMpc::Impl {
     nlp->deadlineHit = false;
     nlp->iterations = 0;
     const double deadline = warm ? settings.deadline : settings.coldDeadline;
-    nlp->deadline = deadline > 0.0 ? std::chrono::steady_clock::now() +
-                                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                             std::chrono::duration<double>(deadline))
-                                   : std::chrono::steady_clock::time_point::max();
-    return app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    nlp->deadline = std::chrono::steady_clock::time_point::max();
+    int iterationBudget = maxIter;
+    if (deadline > 0.0 && clock == SolveClock::Wall) {
+      nlp->deadline = std::chrono::steady_clock::now() +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(deadline));
+    } else if (deadline > 0.0) {
+      iterationBudget = std::min(maxIter, settings.timeModel.iterationsWithin(deadline));
+    }
+    setOption(*app->Options(), "max_iter", std::to_string(iterationBudget));
+    const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    // the iteration budget of the model clock ran out before Ipopt's own max_iter: a deadline
+    if (status == Ipopt::Maximum_Iterations_Exceeded && iterationBudget < maxIter) nlp->deadlineHit = true;
+    return status;
   }
 };
 
-IpoptMpc::IpoptMpc(const CentroidalFormulation& formulation, const IpoptSettings& settings)
-    : formulation_(formulation), impl_(std::make_unique<Impl>(formulation, settings)) {}
+IpoptMpc::IpoptMpc(const CentroidalFormulation& formulation, const IpoptSettings& settings, SolveClock clock)
+    : formulation_(formulation), impl_(std::make_unique<Impl>(formulation, settings, clock)) {}
 
 IpoptMpc::~IpoptMpc() = default;
 
@@ -173,6 +189,7 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
     m.prev.valid = false;  // never warm-start from a failed solve
   }
   s.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.modelSeconds = m.settings.timeModel.seconds(s.iterations);
   return s;
 }
 

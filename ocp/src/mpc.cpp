@@ -83,9 +83,16 @@ void DdpMpc::build(const MpcInput& input, const GaitSchedule& gait) {
   solver_.setProblem(x0_, sequence_, terminal_);
 }
 
+double yawUnwrapOffset(double yaw, double previousYaw) {
+  const double twoPi = 2.0 * M_PI;
+  return twoPi * std::round((yaw - previousYaw) / twoPi);
+}
+
 void DdpMpc::guess() {
   std::vector<StateVector>& xs = solver_.xs();
   std::vector<ControlVector>& us = solver_.us();
+  // the previous plan on the branch of x0's yaw (a heading that crossed ±π since then)
+  const double yawOffset = hasPrevious_ ? yawUnwrapOffset(x0_[5], prevX_[1][5]) : 0.0;
   const double m = f_.robot().mass, g = f_.robot().gravity;
   auto defaultControl = [&](int k) {
     const int nc = stanceCount(running_[k].node().contacts);
@@ -104,10 +111,12 @@ void DdpMpc::guess() {
     } else {
       x.head<12>() = horizon_.xref[k];
     }
+    if (hasPrevious_) x[5] += yawOffset;
     xs[runningPos_[k]] = x;
     if (stepPos_[k] >= 0) {
       const bool prevHad = shifted && prevStep_[k + 1];
       xs[stepPos_[k]] = prevHad ? prevPreStepX_[k + 1] : x;
+      if (prevHad) xs[stepPos_[k]][5] += yawOffset;
       us[stepPos_[k]] = prevHad ? prevStepU_[k + 1] : ControlVector::Zero(steps_[k].nu());
     }
     if (k < N_) {
@@ -139,6 +148,7 @@ const MpcSolution& DdpMpc::update(const MpcInput& input, const GaitSchedule& gai
   result_ = solver_.solve(settings_);
   store();
   solution_.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  solution_.modelSeconds = settings_.timeModel.seconds(result_.iterations);
 
   MpcSolution& s = solution_;
   s.ok = result_.ok();

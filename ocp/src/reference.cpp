@@ -8,8 +8,12 @@ namespace ocp {
 
 VelocityProfile::VelocityProfile(std::vector<Knot> knots) : knots_(std::move(knots)) {
   if (knots_.empty()) throw std::invalid_argument("VelocityProfile: no knots");
-  for (std::size_t i = 1; i < knots_.size(); ++i) {
-    if (!(knots_[i].t > knots_[i - 1].t)) {
+  for (std::size_t i = 0; i < knots_.size(); ++i) {
+    const Knot& k = knots_[i];
+    if (!std::isfinite(k.t) || !std::isfinite(k.vx) || !std::isfinite(k.vy) || !std::isfinite(k.wz)) {
+      throw std::invalid_argument("VelocityProfile: knot " + std::to_string(i) + " has a non-finite value");
+    }
+    if (i > 0 && !(k.t > knots_[i - 1].t)) {
       throw std::invalid_argument("VelocityProfile: knot times must increase (knot " + std::to_string(i) + " at t = " +
                                   std::to_string(knots_[i].t) + ")");
     }
@@ -27,8 +31,10 @@ VelocityProfile VelocityProfile::named(const std::string& name) {
     for (int i = 0; i < 9; ++i) k.push_back({t[i], vx[i], 0.0, wz[i]});
   } else if (name == "stand") {
     k = {{0, 0, 0, 0}, {5, 0, 0, 0}};
+  } else if (name == "turn") {  // in place at 1 rad/s for 19 s: three revolutions, the heading through ±π
+    k = {{0, 0, 0, 0}, {1, 0, 0, 1.0}, {20, 0, 0, 1.0}, {21, 0, 0, 0}};
   } else {
-    throw std::invalid_argument("unknown scenario '" + name + "' (known: forward, s-curve, stand)");
+    throw std::invalid_argument("unknown scenario '" + name + "' (known: forward, s-curve, stand, turn)");
   }
   return VelocityProfile(k);
 }

@@ -14,10 +14,20 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("usage: %s [--scenario NAME] [--variant NAME] [--out DIR]\n"
+                  "Plans a whole scenario once with the hard-constraint Ipopt NLP and writes trajectory.csv and\n"
+                  "metadata.json.\n"
+                  "  --scenario NAME  forward | s-curve | stand | turn (default forward)\n"
+                  "  --variant NAME   footsteps | nonlinear | linear (default footsteps)\n"
+                  "  --out DIR        output folder (default runs/offline-SCENARIO-VARIANT)\n",
+                  argv[0]);
+      return 0;
+    }
     if ((a == "--scenario" || a == "--variant" || a == "--out") && i + 1 < argc) {
       (a == "--scenario" ? scenario : a == "--variant" ? variant : out) = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: %s [--scenario NAME] [--variant NAME] [--out DIR]\n(unknown argument '%s')\n", argv[0],
+      std::fprintf(stderr, "usage: %s [--scenario NAME] [--variant NAME] [--out DIR]\n(unknown argument '%s'; --help for more)\n", argv[0],
                    a.c_str());
       return 2;
     }

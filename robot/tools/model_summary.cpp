@@ -2,10 +2,23 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "robot/robot.hpp"
 
 int main(int argc, char** argv) {
+  const std::string arg = argc > 1 ? argv[1] : "";
+  if (arg == "--help" || arg == "-h") {
+    std::printf("usage: %s [MODEL.urdf]\n"
+                "Prints the parsed Solo-12 model (joints, limits, feet, mass, inertia) of the project's URDF, or of\n"
+                "the given one.\n",
+                argv[0]);
+    return 0;
+  }
+  if (argc > 2 || (!arg.empty() && arg[0] == '-')) {
+    std::fprintf(stderr, "usage: %s [MODEL.urdf] (--help for more)\n", argv[0]);
+    return 2;
+  }
   try {
     using namespace robot;
     const Model model = argc > 1 ? solo12::loadModel(argv[1]) : solo12::loadModel();

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <thread>
 
 #include "robot/robot.hpp"
 #include "sim/bullet_simulation.hpp"
@@ -76,8 +78,9 @@ TEST(ClosedLoop, TheCompensationTermReducesTheForwardOscillation) {
   std::printf("forward-velocity oscillation at 0.8 m/s: %.4f m/s with f_comp, %.4f without (ratio %.2f)\n",
               on.oscillationForward, off.oscillationForward, off.oscillationForward / on.oscillationForward);
   EXPECT_FALSE(on.fell);
-  EXPECT_GT(on.oscillationForward, 0.0);
-  EXPECT_GT(off.oscillationForward, 0.0);
+  EXPECT_FALSE(off.fell);
+  // measured 1.47 (deterministic): a compensation term that did nothing would give 1
+  EXPECT_GT(off.oscillationForward / on.oscillationForward, 1.3);
 }
 
 TEST(ClosedLoop, ThirtyPercentOfIpoptSolvesFailingTheRobotWalksOnTheFallbacks) {
@@ -90,7 +93,9 @@ TEST(ClosedLoop, ThirtyPercentOfIpoptSolvesFailingTheRobotWalksOnTheFallbacks) {
   const double injected = static_cast<double>(s.stats.injectedFaults) / s.stats.mpcUpdates;
   EXPECT_NEAR(injected, 0.3, 0.06);
   EXPECT_GE(s.stats.primaryFailures, s.stats.injectedFaults);
-  EXPECT_EQ(s.stats.primaryFailures, s.stats.ddpFallbacks + s.stats.shiftedFallbacks);
+  // the DDP backup planned every failed update (a backup that never plans would leave them shifted)
+  EXPECT_EQ(s.stats.ddpFallbacks, s.stats.primaryFailures);
+  EXPECT_EQ(s.stats.shiftedFallbacks, 0);
   // every update is in the solver log with the link of the chain that planned it
   std::ifstream log(runFolder("faults-fail") + "/mpc.csv");
   int rows = -1, ddp = 0;
@@ -109,7 +114,9 @@ TEST(ClosedLoop, LateSolvesAreRejectedAndTheDdpPlanIsUsed) {
   EXPECT_FALSE(s.fell) << s.dampingReason;
   EXPECT_GT(s.stats.lateSolves, 10);
   EXPECT_GE(s.stats.lateSolves, s.stats.injectedFaults);
-  EXPECT_EQ(s.stats.ddpFallbacks + s.stats.shiftedFallbacks, s.stats.primaryFailures);
+  EXPECT_EQ(s.stats.ddpFallbacks, s.stats.primaryFailures);  // each late plan replaced by the DDP's
+  EXPECT_EQ(s.stats.shiftedFallbacks, 0);
+
 }
 
 TEST(ClosedLoop, WithNoFallbackAndEveryPlanLostTheRobotGoesToDamping) {
@@ -254,4 +261,256 @@ TEST_F(Safety, AControlPeriodMismatchIsAnError) {
   config.ocp.dt = 0.02;
   wbc::Controller controller(model_, config, ocp::VelocityProfile::named("stand"));
   EXPECT_THROW(controller.step(sim_), std::invalid_argument);
+}
+
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::vector<std::string>> readCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::stringstream ls(line);
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+WalkConfig custom(std::vector<ocp::VelocityProfile::Knot> knots) {
+  WalkConfig config;
+  config.scenario = "custom";
+  config.knots = std::move(knots);
+  return config;
+}
+
+}  // namespace
+
+// A simulated run depends on its config and seeds only: solve times come from the declared
+// time_model, so two runs at once (each loading the machine for the other) write the same bytes.
+TEST(Determinism, TwoRunsOfTheSameWalkAtOnceWriteIdenticalTimeSeries) {
+  for (const char* mode : {"sync", "thread"}) {
+    WalkConfig config;
+    config.timeScale = 0.4;
+    config.controller.solver = "ipopt";
+    config.controller.mpcMode = mode;
+    config.controller.faults = {0.1, "fail", 3};
+    std::vector<WalkSummary> s(2);
+    std::vector<std::thread> runs;
+    for (int i = 0; i < 2; ++i) {
+      runs.emplace_back([&, i] { s[i] = walk(config, std::string("determinism-") + mode + std::to_string(i)); });
+    }
+    for (auto& r : runs) r.join();
+    const std::string a = readText(runFolder(std::string("determinism-") + mode + "0") + "/timeseries.csv");
+    const std::string b = readText(runFolder(std::string("determinism-") + mode + "1") + "/timeseries.csv");
+    EXPECT_GT(a.size(), 1000000u) << mode;
+    EXPECT_TRUE(a == b) << mode << ": the two time series differ";
+    EXPECT_FALSE(s[0].fell) << mode;
+    EXPECT_EQ(s[0].stats.primaryFailures, s[1].stats.primaryFailures) << mode;
+    EXPECT_GT(s[0].stats.ddpFallbacks, 0) << mode;
+  }
+}
+
+TEST(Determinism, ThreadModeTakesUpEachPlanWhenItsModelledComputeTimeHasPassed) {
+  WalkConfig config;
+  config.scenario = "stand";
+  config.duration = 1.0;
+  config.controller.solver = "ipopt";
+  config.controller.mpcMode = "thread";
+  walk(config, "thread-delay");
+  const auto rows = readCsv(runFolder("thread-delay") + "/mpc.csv");
+  ASSERT_GT(rows.size(), 40u);
+  ASSERT_EQ(rows[0][1], "available_t");
+  for (std::size_t i = 2; i < rows.size(); ++i) {  // (the first plan is waited for)
+    const double t = std::stod(rows[i][0]), available = std::stod(rows[i][1]);
+    const double busy = std::stod(rows[i][8]) + std::stod(rows[i][9]);  // primary + backup, modelled
+    EXPECT_NEAR(available - t, std::max(0.001, std::ceil(busy / 0.001 - 1e-9) * 0.001), 1.5e-3) << i;
+  }
+}
+
+// Continuous turning, either way, in place and while walking: the heading passes ±π several times.
+class Turning : public ::testing::TestWithParam<std::tuple<double, double, std::string>> {};
+
+TEST_P(Turning, SeveralFullRevolutionsWithoutFalling) {
+  const auto& [vx, wz, solver] = GetParam();
+  const double revolutions = solver == "ipopt" ? 2.0 : 3.0;
+  const double end = 1.0 + revolutions * 2.0 * M_PI / std::abs(wz) + 0.5;
+  WalkConfig config = custom({{0, 0, 0, 0}, {1, vx, 0, wz}, {end, vx, 0, wz}});
+  config.controller.solver = solver;
+  const std::string name = "turn-" + std::to_string(vx) + "-" + std::to_string(wz) + "-" + solver;
+  const WalkSummary s = walk(config, name);
+  EXPECT_FALSE(s.fell) << s.dampingReason;
+  EXPECT_LT(s.peakFeedForward, 8.0);
+  EXPECT_TRUE(s.tracking[2].commanded);
+  EXPECT_LT(s.tracking[2].rmsHold, 0.15 * std::abs(wz));
+  // the heading turned through the revolutions (unwrapped from the time series' yaw in (−π, π])
+  const auto rows = readCsv(runFolder(name) + "/timeseries.csv");
+  const auto yawColumn = std::find(rows[0].begin(), rows[0].end(), "yaw") - rows[0].begin();
+  double turned = 0.0, previous = std::stod(rows[1][yawColumn]);
+  for (std::size_t i = 2; i < rows.size(); ++i) {
+    const double yaw = std::stod(rows[i][yawColumn]);
+    turned += std::remainder(yaw - previous, 2.0 * M_PI);
+    previous = yaw;
+  }
+  EXPECT_GT(turned * std::copysign(1.0, wz) / (2.0 * M_PI), 0.9 * revolutions) << turned;
+}
+
+INSTANTIATE_TEST_SUITE_P(ClosedLoop, Turning,
+                         ::testing::Values(std::tuple{0.0, 1.0, "ddp"}, std::tuple{0.0, -1.0, "ddp"},
+                                           std::tuple{0.3, 0.8, "ddp"}, std::tuple{0.3, -0.8, "ddp"},
+                                           std::tuple{0.3, -0.8, "ipopt"}),
+                         [](const auto& p) {
+                           std::string n = std::string(std::get<0>(p.param) > 0 ? "walking" : "in_place") +
+                                           (std::get<1>(p.param) > 0 ? "_left_" : "_right_") + std::get<2>(p.param);
+                           return n;
+                         });
+
+// Every cell of every file a run writes is defined: a finite number, a known word, or an empty cell
+// where the docs say so (MPC and WBC columns outside walking, feet in damping).
+TEST(ClosedLoop, EveryCellOfEveryOutputIsDefined) {
+  WalkConfig walking;
+  walking.timeScale = 0.2;
+  walking.duration = 1.5;
+  walking.controller.solver = "ipopt";
+  walk(walking, "cells-walk");
+  WalkConfig lost;  // ends in damping: every plan lost, no fallback
+  lost.scenario = "stand";
+  lost.duration = 1.0;
+  lost.controller.solver = "ipopt";
+  lost.controller.fallback = false;
+  lost.controller.faults = {1.0, "fail", 1};
+  walk(lost, "cells-damping");
+  for (const char* name : {"cells-walk", "cells-damping"}) {
+    const std::string dir = runFolder(name);
+    const auto series = readCsv(dir + "/timeseries.csv");
+    ASSERT_GT(series.size(), 2u);
+    const auto& header = series[0];
+    int emptyCells = 0;
+    for (std::size_t i = 1; i < series.size(); ++i) {
+      ASSERT_EQ(series[i].size(), header.size()) << name << " row " << i;
+      const std::string& mode = series[i][2];
+      ASSERT_TRUE(mode == "hold" || mode == "walk" || mode == "damping") << mode;
+      for (std::size_t c = 0; c < header.size(); ++c) {
+        const std::string& h = header[c];
+        const std::string& cell = series[i][c];
+        if (h == "mode") continue;
+        if (h == "qp") {
+          EXPECT_TRUE(mode == "walk" ? cell == "optimal" : cell.empty()) << name << " row " << i << ": " << cell;
+          continue;
+        }
+        if (cell.empty()) {
+          const bool mpcOrWbc = h.rfind("f_mpc_", 0) == 0 || h.rfind("f_wbc_", 0) == 0 || h.rfind("f_comp_", 0) == 0;
+          const bool feet = h.rfind("foot_", 0) == 0;
+          EXPECT_TRUE((mpcOrWbc && mode != "walk") || (feet && mode == "damping")) << name << " row " << i << " " << h;
+          ++emptyCells;
+          continue;
+        }
+        std::size_t used = 0;
+        const double x = std::stod(cell, &used);
+        EXPECT_EQ(used, cell.size()) << h << " = " << cell;
+        EXPECT_TRUE(std::isfinite(x)) << name << " row " << i << " " << h << " = " << cell;
+        EXPECT_LT(std::abs(x), 1e4) << name << " row " << i << " " << h << " = " << cell;  // (garbage looked like 4.8e180)
+      }
+    }
+    EXPECT_GT(emptyCells, 0);
+    const auto mpc = readCsv(dir + "/mpc.csv");
+    for (std::size_t i = 1; i < mpc.size(); ++i) {
+      ASSERT_EQ(mpc[i].size(), mpc[0].size());
+      for (std::size_t c = 0; c < mpc[0].size(); ++c) {
+        if (mpc[0][c] == "source" || mpc[0][c] == "primary_status") {
+          EXPECT_FALSE(mpc[i][c].empty());
+        } else {
+          EXPECT_TRUE(std::isfinite(std::stod(mpc[i][c]))) << mpc[0][c] << " = " << mpc[i][c];
+        }
+      }
+    }
+    for (const char* file : {"summary.json", "metadata.json", "config.yaml", "velocities.svg", "top_view.svg"}) {
+      std::string text = readText(dir + "/" + file);
+      EXPECT_FALSE(text.empty()) << file;
+      for (char& ch : text) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      EXPECT_EQ(text.find("nan"), std::string::npos) << name << "/" << file;
+      EXPECT_EQ(text.find("inf"), std::string::npos) << name << "/" << file;
+    }
+  }
+}
+
+TEST(Summary, ALateralScenarioReportsItsLateralTracking) {
+  WalkConfig config = custom({{0, 0, 0, 0}, {1, 0, 0.3, 0}, {3, 0, 0.3, 0}, {4, 0, 0, 0}});
+  const WalkSummary s = walk(config, "lateral");
+  EXPECT_FALSE(s.fell);
+  EXPECT_EQ(s.commanded, "v_y up to +0.30 m/s");
+  EXPECT_FALSE(s.tracking[0].commanded);
+  ASSERT_TRUE(s.tracking[1].commanded);
+  EXPECT_DOUBLE_EQ(s.tracking[1].peak, 0.3);
+  EXPECT_DOUBLE_EQ(s.tracking[1].holdStart, 1.0);  // the run's hold phase is the lateral one
+  EXPECT_DOUBLE_EQ(s.tracking[1].holdEnd, 3.0);
+  EXPECT_DOUBLE_EQ(s.holdStart, 1.0);
+  EXPECT_DOUBLE_EQ(s.rmsLateral, s.tracking[1].rmsHold);
+  EXPECT_GT(s.tracking[1].rmsHold, 0.0);
+  EXPECT_LT(s.tracking[1].rmsHold, 0.1);
+  const std::string summary = readText(runFolder("lateral") + "/summary.json");
+  EXPECT_NE(summary.find("\"commanded\": \"v_y up to +0.30 m/s\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"vy\": {\"commanded\": true, \"peak\": 0.3000, \"hold_phase_s\": [1.000, 3.000]"),
+            std::string::npos) << summary;
+}
+
+TEST(Gaits, EveryOfferedGaitWalksItsScenario) {
+  WalkConfig walkGait;
+  walkGait.controller.gait = "walk";
+  const WalkSummary s = walk(walkGait, "gait-walk");
+  EXPECT_FALSE(s.fell) << s.dampingReason;
+  EXPECT_LT(s.rmsForward, 0.1);
+  WalkConfig standing;
+  standing.scenario = "stand";
+  standing.duration = 2.0;
+  standing.controller.gait = "static";
+  EXPECT_FALSE(walk(standing, "gait-static").fell);
+  // static keeps every foot down: refused for a moving reference, before anything runs
+  WalkConfig moving;
+  moving.controller.gait = "static";
+  try {
+    moving.validate();
+    FAIL() << "static gait on the forward scenario was accepted";
+  } catch (const robot::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("standing only"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(robot::config::parse<WalkConfig>("controller: {gait: pace}\n"), robot::config::ConfigError);
+}
+
+TEST(WalkConfig, AMapInAUserConfigMergesIntoTheDefaults) {
+  const auto c = robot::config::parse<WalkConfig>("controller: {ipopt: {options: {print_level: 3, tol: ~}}}\n");
+  const auto& options = c.controller.ipopt.options;
+  EXPECT_EQ(options.at("print_level"), "3");
+  EXPECT_EQ(options.count("tol"), 0u);  // a null value removes a default
+  EXPECT_EQ(options.at("linear_solver"), "mumps");  // the other defaults stay
+  EXPECT_EQ(options.size(), ocp::IpoptSettings{}.options.size() - 1);
+  EXPECT_NE(robot::config::toYaml(c).find("linear_solver: mumps"), std::string::npos);  // the resolved config shows it
+}
+
+TEST(WalkConfig, NonFiniteAndOutOfRangeNumbersAreRefusedNamingTheKey) {
+  auto error = [](const std::string& yaml) {
+    try {
+      robot::config::parse<WalkConfig>(yaml, "walk.yaml");
+    } catch (const robot::config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string knots = "scenario: custom\nknots:\n  - {t: 0, vx: 0}\n  - {t: 1, vx: .nan}\n";
+  EXPECT_NE(error(knots).find("key 'knots[1].vx' = .nan: must be a finite number"), std::string::npos) << error(knots);
+  const std::string unsorted = "scenario: custom\nknots:\n  - {t: 0}\n  - {t: 2}\n  - {t: 1}\n";
+  EXPECT_NE(error(unsorted).find("key 'knots[2].t' = 1"), std::string::npos) << error(unsorted);
+  EXPECT_NE(error("controller: {mpc_budget: .inf}\n").find("controller.mpc_budget"), std::string::npos);
+  EXPECT_NE(error("duration: 1e9\n").find("'duration'"), std::string::npos);
+  EXPECT_NE(error("controller: {swing_apex: 1e308}\n").find("controller.swing_apex"), std::string::npos);
+  EXPECT_NE(error("controller: {timing: sundial}\n").find("controller.timing"), std::string::npos);
 }

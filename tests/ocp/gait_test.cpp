@@ -21,14 +21,12 @@ TEST(Gait, TrotAlternatesTheDiagonalPairsEveryHalfPeriod) {
 
 TEST(Gait, EveryPatternHasItsStanceCounts) {
   const std::pair<GaitType, int> expected[] = {
-      {GaitType::Static, 4}, {GaitType::Trot, 2}, {GaitType::Pace, 2}, {GaitType::Bound, 2}, {GaitType::Walk, 3}};
+      {GaitType::Static, 4}, {GaitType::Trot, 2}, {GaitType::Walk, 3}};
   for (auto [type, stance] : expected) {
     const GaitSchedule g(type, 24);
     for (int k = 0; k < 24; ++k) EXPECT_EQ(stanceCount(g.at(k)), stance);
   }
-  const GaitSchedule pace(GaitType::Pace), bound(GaitType::Bound), walk(GaitType::Walk);
-  EXPECT_EQ(pace.at(0), (Contacts{true, false, true, false}));   // the left pair first
-  EXPECT_EQ(bound.at(0), (Contacts{true, true, false, false}));  // the front pair first
+  const GaitSchedule walk(GaitType::Walk);
   EXPECT_EQ(walk.at(0), (Contacts{false, true, true, true}));    // FL swings first, then HR, FR, HL
   EXPECT_EQ(walk.at(6), (Contacts{true, true, true, false}));
   EXPECT_EQ(walk.phaseLength(0, 0), 6);
@@ -36,7 +34,15 @@ TEST(Gait, EveryPatternHasItsStanceCounts) {
 }
 
 TEST(Gait, BadNamesAndSizesAreRefused) {
-  EXPECT_EQ(parseGait("bound"), GaitType::Bound);
+  EXPECT_EQ(parseGait("walk"), GaitType::Walk);
+  for (const char* notOffered : {"pace", "bound"}) {
+    try {
+      parseGait(notOffered);
+      FAIL() << notOffered;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("not offered"), std::string::npos) << e.what();
+    }
+  }
   try {
     parseGait("gallop");
     FAIL();

@@ -156,33 +156,49 @@ TEST(IpoptMpc, InfeasibleRequestsEndWithAClearStatus) {
     const MpcSolution& sol = mpc.update(standingInput({}), gait);
     std::printf("f_max 10 N on a trot: status '%s', %.3f s, predicted height change %.3f m over the horizon\n",
                 sol.status, sol.solveSeconds, sol.states.back()[2] - sol.states.front()[2]);
-    EXPECT_STRNE(sol.status, "");
-    if (sol.ok) {
-      EXPECT_LE(frictionViolation(f, sol), 1e-6);
-      EXPECT_LT(sol.states.back()[2], sol.states.front()[2]);  // it sinks
+    // feasible, and it sinks: two stance feet at the 10 N bound leave m g − 20 N = 4.5 N unsupported,
+    // 1.8 m/s² downwards, ½ a T² = 0.207 m over the 0.48 s horizon
+    ASSERT_TRUE(sol.ok) << sol.status;
+    EXPECT_LE(frictionViolation(f, sol), 1e-6);
+    for (const auto& node : sol.forceTrajectory) {
+      for (const Vector3& fi : node) EXPECT_LE(fi.z(), 10.0 + 1e-6);
     }
+    EXPECT_NEAR(sol.forces[0].z() + sol.forces[1].z() + sol.forces[2].z() + sol.forces[3].z(), 20.0, 0.05);
+    EXPECT_NEAR(sol.states.back()[2] - sol.states.front()[2], -0.207, 0.02);
   }
 }
 
-TEST(IpoptMpc, TheDeadlineIsHonouredAndReported) {
+TEST(IpoptMpc, OnTheModelClockADeadlineIsAnIterationBudget) {
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
   IpoptSettings s;
-  s.coldDeadline = 0.001;  // the first solve is cold
+  s.timeModel = {0.002, 0.001};
+  s.coldDeadline = 0.005;  // 3 iterations: a cold footstep solve needs ~11
   IpoptMpc mpc(f, s);
   const MpcSolution& sol = mpc.update(standingInput({0.4, 0.0, 0.0}), GaitSchedule(GaitType::Trot));
-  // (a cold footstep solve needs ~11 iterations of ~1.5 ms: it cannot finish within 1 ms)
   EXPECT_FALSE(sol.ok);
   EXPECT_STREQ(sol.status, "deadline");
-  // with the default cold deadline it finishes, and the warm-started deadline then applies
-  IpoptSettings warm;
-  warm.deadline = 0.001;
-  IpoptMpc mpc2(f, warm);
+  EXPECT_EQ(sol.iterations, 3);
+  EXPECT_DOUBLE_EQ(sol.modelSeconds, 0.005);
+  // with room for the cold start it finishes; its modelled time is its iterations'
+  s.coldDeadline = 0.1;
+  IpoptMpc mpc2(f, s);
   GaitSchedule gait(GaitType::Trot);
-  EXPECT_TRUE(mpc2.update(standingInput({0.4, 0.0, 0.0}), gait).ok);
-  gait.roll();
-  const MpcSolution& late = mpc2.update(standingInput({0.6, 0.0, 0.0}), gait);
-  EXPECT_STREQ(late.status, late.ok ? "success" : "deadline");
-  EXPECT_LT(late.solveSeconds, 0.01);
+  const MpcSolution& cold = mpc2.update(standingInput({0.4, 0.0, 0.0}), gait);
+  EXPECT_TRUE(cold.ok);
+  EXPECT_GT(cold.iterations, 3);
+  EXPECT_DOUBLE_EQ(cold.modelSeconds, 0.002 + 0.001 * cold.iterations);
+}
+
+TEST(IpoptMpc, OnTheWallClockADeadlineStopsTheSolve) {
+  // (what a real-time run uses; the status is asserted, never a time)
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  IpoptSettings s;
+  s.coldDeadline = 1e-6;
+  IpoptMpc mpc(f, s, SolveClock::Wall);
+  const MpcSolution& sol = mpc.update(standingInput({0.4, 0.0, 0.0}), GaitSchedule(GaitType::Trot));
+  EXPECT_FALSE(sol.ok);
+  EXPECT_STREQ(sol.status, "deadline");
+  EXPECT_LE(sol.iterations, 1);
 }
 
 TEST(IpoptMpc, ConcurrentSolvesAreSerialisedNotCrashed) {

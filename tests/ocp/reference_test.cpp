@@ -62,6 +62,28 @@ TEST(FootstepHeuristic, FeetLandUnderTheShouldersAtRestAndAheadWhenMoving) {
     EXPECT_DOUBLE_EQ(r[12][1].z(), config.footholdHeight);
     EXPECT_TRUE(r[5][1].isApprox(r[12][1]));  // swing nodes show the coming foothold
   }
+  // every term of eq. 11 when the robot is off its reference and turning: the measured velocity v
+  // and the reference v* differ, ω* ≠ 0. At FR's touchdown (node 12) the reference has turned by
+  // ω* t_12 and both velocities are turned with it.
+  {
+    const Twist2d vref{0.5, 0.0, 0.4};
+    const Vector3 vMeasured(0.3, 0.1, 0.0);
+    std::vector<Vector12> xt;
+    planReference(Vector3(0, 0, h), 0.0, vref, h, config.dt, 24, xt);
+    std::vector<FootVectors> r;
+    planFootholds(config, soloConstants(), gait, xt, feetUnderShoulders(0, 0, 0, 0.0155), vMeasured, vref, h, r);
+    const double yaw = xt[12][5];
+    const Eigen::Rotation2Dd turn(yaw);
+    const Eigen::Vector2d v = turn * vMeasured.head<2>(), vr(xt[12][6], xt[12][7]);
+    const Eigen::Vector2d cross(v.y() * vref.wz, -v.x() * vref.wz);  // (v × ω* ẑ), horizontal
+    const Eigen::Vector2d shoulder = xt[12].head<2>() + turn * soloConstants().shoulders[1].head<2>();
+    const Eigen::Vector2d expected =
+        shoulder + 0.12 * v + config.heuristicGain * (v - vr) + 0.5 * std::sqrt(h / soloConstants().gravity) * cross;
+    EXPECT_LT((r[12][1].head<2>() - expected).norm(), 1e-12);
+    // each of the two terms moves the foothold by millimetres: dropping either breaks the line above
+    EXPECT_GT((config.heuristicGain * (v - vr)).norm(), 5e-3);
+    EXPECT_GT((0.5 * std::sqrt(h / soloConstants().gravity) * cross).norm(), 5e-3);
+  }
   // the feedback term and the clamp
   std::vector<Vector12> xref;
   planReference(Vector3(0, 0, h), 0.0, {0.0, 0.0, 0.0}, h, config.dt, 24, xref);

@@ -93,9 +93,11 @@ TEST_F(BulletTest, StandsStillForTenSecondsOnPdAndStaticFeedForward) {
   const double jointRms = std::sqrt(vsq / samples);
   std::printf("standing 10 s: base height %.4f m, range %.2e m, drift %.2e m, joint speed RMS %.2e rad/s\n",
               truth.q[2], zmax - zmin, drift, jointRms);
-  EXPECT_LT(zmax - zmin, 5e-3);
-  EXPECT_LT(drift, 1e-2);
-  EXPECT_LT(jointRms, 1e-2);
+  // measured: range 2.7e-8 m, drift 5.2e-7 m, joint speed 1.7e-7 rad/s (deterministic); a sinking or
+  // creeping robot (a wrong feed-forward, a contact that slides) breaks these by orders of magnitude
+  EXPECT_LT(zmax - zmin, 1e-6);
+  EXPECT_LT(drift, 1e-5);
+  EXPECT_LT(jointRms, 1e-5);
   // the base stays at the standing height (the PD error is small with the feed-forward)
   EXPECT_NEAR(truth.q[2], solo12::standingConfiguration(model(), solo12::qInit())[2], 1e-2);
 }

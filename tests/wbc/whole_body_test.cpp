@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+
 #include "support/solo_fixture.hpp"
 
 using namespace wbc;
@@ -148,6 +150,46 @@ TEST_F(WholeBodyTest, CompensationSolvesEquationNineAndCanBeSwitchedOff) {
   WholeBodyController off(model(), config);
   const WbcOutput& outOff = off.update(s.q, s.v, s.in);
   for (const auto& f : outOff.compensation) EXPECT_EQ(f.norm(), 0.0);
+}
+
+TEST_F(WholeBodyTest, CompensationIsTheLeastSquaresSolutionWithTheTrotsTwoStanceFeet) {
+  // a diagonal pair (FL + HR) in stance: two point forces make no moment about the line through them, so
+  // J_c,uᵀ (6 × 6) has rank 5 and eq. 9 is solved in the least-squares sense by the pseudo-inverse: the
+  // residual is orthogonal to what the feet can produce (J_c,u r = 0), f_comp is in the range of J_c,u
+  // (minimum norm), and what is left is the one direction the pair cannot act in
+  for (const Contacts contacts : {Contacts{true, false, false, true}, Contacts{false, true, true, false}}) {
+    const WalkingState s = walkingState(model(), 9, contacts);
+    WholeBodyController wbc(model(), WbcConfig{});
+    const WbcOutput out = wbc.update(s.q, s.v, s.in);
+    robot::Data data(model());
+    const Eigen::MatrixXd M = robot::crba(model(), data, s.q);
+    const Eigen::VectorXd C = robot::nonLinearEffects(model(), data, s.q, s.v) - robot::gravityTerm(model(), data, s.q);
+    robot::forwardKinematics(model(), data, s.q);
+    robot::Matrix6X J(6, 18);
+    Eigen::Matrix<double, 6, 6> Jcu;  // J_c,u of the two stance feet (rows: foot, axis)
+    Eigen::Matrix<double, 6, 1> fcomp;
+    const auto feet = robot::solo12::footFrameIds(model());
+    int j = 0;
+    for (int i = 0; i < 4; ++i) {
+      if (!contacts[i]) {
+        EXPECT_EQ(out.compensation[i].norm(), 0.0);  // none on the swing feet
+        continue;
+      }
+      robot::frameJacobian(model(), data, feet[i], ReferenceFrame::LOCAL_WORLD_ALIGNED, J);
+      Jcu.middleRows<3>(3 * j) = J.topLeftCorner<3, 6>();
+      fcomp.segment<3>(3 * j++) = out.compensation[i];
+    }
+    const Eigen::Matrix<double, 6, 1> rhs = C.head<6>() + M.topRightCorner<6, 12>() * out.ddq.tail<12>();
+    const Eigen::Matrix<double, 6, 1> residual = Jcu.transpose() * fcomp - rhs;
+    EXPECT_GT(rhs.norm(), 0.01);
+    EXPECT_LT((Jcu * residual).norm(), 1e-6 * rhs.norm());  // the normal equations
+    Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(Jcu, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    EXPECT_LT(svd.singularValues()[5], 1e-9 * svd.singularValues()[0]);  // rank 5
+    EXPECT_LT(std::abs(svd.matrixU().col(5).dot(fcomp)), 1e-6 * fcomp.norm());  // in the range of J_c,u
+    // the residual is the one generalised base force the two feet cannot make (J_c,u's null direction)
+    const Eigen::Matrix<double, 6, 1> nullDirection = svd.matrixV().col(5);
+    EXPECT_LT((residual - nullDirection.dot(residual) * nullDirection).norm(), 1e-6 * rhs.norm());
+  }
 }
 
 TEST(WbcConfig, BadValuesAreNamed) {

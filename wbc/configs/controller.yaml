@@ -3,10 +3,11 @@
 # the estimator's defaults when left out.
 variant: footsteps       # linear | nonlinear | footsteps (the paper's Table I)
 solver: ddp              # ddp (penalty form, our FDDP) | ipopt (hard constraints)
-mpc_mode: sync           # sync: solved in the control tick (deterministic) | thread: its own thread, picked up when ready
+mpc_mode: sync           # sync: solved in the control tick that asks | thread: its own thread, the plan taken up when ready
+timing: model            # model: each solver's declared time_model (deterministic, any load) | wall: measured (real time)
 fallback: true           # Ipopt → DDP of the same problem → previous plan shifted → damping
-mpc_budget: 0.02         # s of wall time: a slower primary solve is late and its plan rejected
-gait: trot               # trot | walk | pace | bound | static
+mpc_budget: 0.02         # s (on the timing clock): a slower primary solve is late and its plan rejected
+gait: trot               # trot | walk | static (standing only)
 kp: 3.0                  # joint PD of the motor boards, N·m/rad
 kd: 0.3                  # N·m·s/rad
 hold: 0.5                # s of start-up: PD on q_init with the standing torques ramped in, then walking
@@ -29,5 +30,5 @@ safety:                  # damping mode (Kp = 0, Kd = damping_kd) outside these
   damping_kd: 0.1        # N·m·s/rad
 faults:                  # fault injection into the primary MPC solves
   fraction: 0.0          # of the solves
-  mode: fail             # fail (not solved) | late (solved, then held past mpc_budget)
+  mode: fail             # fail (not solved) | late (solved, taken to last 1.25 × mpc_budget)
   seed: 1

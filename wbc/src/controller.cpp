@@ -37,16 +37,24 @@ const char* toString(PlanSource s) {
 
 void ControllerConfig::validate() const {
   using robot::config::require;
-  (void)ocp::parseVariant(variant);
-  (void)ocp::parseGait(gait);
+  auto named = [](const char* key, const std::string& value, auto parse) {
+    try {
+      (void)parse(value);
+    } catch (const std::invalid_argument& e) {
+      throw robot::config::ConfigError("key '" + std::string(key) + "' = " + value + ": " + e.what());
+    }
+  };
+  named("variant", variant, ocp::parseVariant);
+  named("gait", gait, ocp::parseGait);
   require(solver == "ddp" || solver == "ipopt", "solver", solver, "'ddp' or 'ipopt'");
   require(mpcMode == "sync" || mpcMode == "thread", "mpc_mode", mpcMode, "'sync' or 'thread'");
-  require(mpcBudget > 0.0, "mpc_budget", mpcBudget, "> 0 s");
-  require(kp >= 0.0, "kp", kp, ">= 0");
-  require(kd >= 0.0, "kd", kd, ">= 0");
-  require(hold >= 0.0, "hold", hold, ">= 0 s");
-  require(swingApex >= 0.0, "swing_apex", swingApex, ">= 0 m");
-  require(swingFreeze >= 0.0, "swing_freeze", swingFreeze, ">= 0 s");
+  require(timing == "model" || timing == "wall", "timing", timing, "'model' or 'wall'");
+  require(mpcBudget > 0.0 && mpcBudget <= 10.0, "mpc_budget", mpcBudget, "in (0, 10] s");
+  require(kp >= 0.0 && kp <= 1e3, "kp", kp, "in [0, 1000] N·m/rad");
+  require(kd >= 0.0 && kd <= 1e2, "kd", kd, "in [0, 100] N·m·s/rad");
+  require(hold >= 0.0 && hold <= 60.0, "hold", hold, "in [0, 60] s");
+  require(swingApex >= 0.0 && swingApex <= 0.2, "swing_apex", swingApex, "in [0, 0.2] m");
+  require(swingFreeze >= 0.0 && swingFreeze <= 0.5, "swing_freeze", swingFreeze, "in [0, 0.5] s");
   wbc.validate();
   safety.validate();
   faults.validate();
@@ -87,11 +95,13 @@ struct Controller::Impl {
         qInit(robot::solo12::qInit()),
         standingTau(robot::solo12::standingTorques(m, robot::solo12::qInit())),
         rng(static_cast<unsigned>(c.faults.seed)) {
+    const ocp::SolveClock clock = ocp::parseSolveClock(c.timing);
     dtControl = c.estimator.dt;
     ticksPerNode = static_cast<int>(std::lround(c.ocp.dt / dtControl));
     holdTicks = static_cast<long>(std::lround(c.hold / dtControl));
+    wallClock = clock == ocp::SolveClock::Wall;
     if (c.solver == "ipopt") {
-      primary = std::make_unique<ocp::IpoptMpc>(formulation, c.ipopt);
+      primary = std::make_unique<ocp::IpoptMpc>(formulation, c.ipopt, clock);
       if (c.fallback) backup = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
     } else {
       primary = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
@@ -123,11 +133,15 @@ struct Controller::Impl {
       primary->reset();  // its warm start would be a node behind
     } else {
       s = &primary->update(in, g);
-      if (rec.injected) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(1.25 * config.mpcBudget));
+      rec.primaryModelSeconds = s->modelSeconds;
+      if (rec.injected) {  // late
+        rec.primaryModelSeconds = std::max(rec.primaryModelSeconds, 1.25 * config.mpcBudget);
+        if (wallClock) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(1.25 * config.mpcBudget));
+      }
       rec.primaryStatus = s->status;
     }
     rec.primarySeconds = seconds(t0, Clock::now());
-    rec.primaryLate = rec.primarySeconds > config.mpcBudget;
+    rec.primaryLate = (wallClock ? rec.primarySeconds : rec.primaryModelSeconds) > config.mpcBudget;
     rec.primaryOk = s && s->ok && !rec.primaryLate;
     rec.source = PlanSource::None;
     if (rec.primaryOk) {
@@ -138,6 +152,7 @@ struct Controller::Impl {
       const auto t1 = Clock::now();
       const ocp::MpcSolution& b = backup->update(in, g);
       rec.backupSeconds = seconds(t1, Clock::now());
+      rec.backupModelSeconds = b.modelSeconds;
       if (!rec.primaryOk && b.ok) {
         out = b;
         rec.source = PlanSource::Ddp;
@@ -165,7 +180,6 @@ struct Controller::Impl {
       resultNode = jobNode;
       std::swap(result, workSolution);
       resultReady = true;
-      busy = false;
       cv.notify_all();
     }
   }
@@ -187,6 +201,7 @@ struct Controller::Impl {
   std::unique_ptr<ocp::CentroidalMpc> primary, backup;
 
   double dtControl = 0.001;
+  bool wallClock = false;
   int ticksPerNode = 20;
   long holdTicks = 0, tick = 0;
   int node = -1;
@@ -204,7 +219,9 @@ struct Controller::Impl {
   std::thread worker;
   std::mutex mutex;
   std::condition_variable cv;
-  bool stop = false, jobPending = false, busy = false, resultReady = false;
+  bool stop = false, jobPending = false, resultReady = false;
+  bool inFlight = false;  // a job dispatched and its result not yet taken up (control thread only)
+  long requestTick = 0;
   ocp::MpcInput jobInput;
   ocp::GaitSchedule jobGait{ocp::GaitType::Trot};
   int jobNode = 0, resultNode = 0;
@@ -292,7 +309,7 @@ void Controller::step(robot::RobotInterface& robotInterface) {
       ++stats_.mpcUpdates;
       if (config_.mpcMode == "sync") {
         MpcRecord rec;
-        rec.time = r.time;
+        rec.time = rec.available = r.time;
         m.solveChain(in, m.gait, m.scratch, rec);
         if (rec.source != PlanSource::None) {
           std::swap(m.plan, m.scratch);
@@ -301,23 +318,34 @@ void Controller::step(robot::RobotInterface& robotInterface) {
         account(rec);
       } else {
         std::unique_lock<std::mutex> lock(m.mutex);
-        if (m.busy) {
+        if (m.inFlight) {
           ++stats_.skippedUpdates;
         } else {
           m.jobInput = in;
           m.jobGait = m.gait;
           m.jobNode = m.node;
           m.jobTime = r.time;
-          m.busy = m.jobPending = true;
+          m.jobPending = m.inFlight = true;
+          m.requestTick = m.tick;
           m.cv.notify_all();
           if (m.planNode < 0) m.cv.wait(lock, [&m] { return m.resultReady; });  // the first plan is waited for
         }
       }
     }
-    if (config_.mpcMode == "thread") {
+    if (config_.mpcMode == "thread" && m.inFlight) {
       std::unique_lock<std::mutex> lock(m.mutex);
-      if (m.resultReady) {
+      bool takeUp = m.resultReady;
+      if (!m.wallClock && m.planNode >= 0) {
+        // model timing: the plan arrives when its modelled compute time (primary, then backup) has passed
+        if (m.tick > m.requestTick) m.cv.wait(lock, [&m] { return m.resultReady; });
+        const double busySeconds = m.resultRecord.primaryModelSeconds + m.resultRecord.backupModelSeconds;
+        const long delay = std::max(1L, static_cast<long>(std::ceil(busySeconds / m.dtControl - 1e-9)));
+        takeUp = m.resultReady && m.tick >= m.requestTick + delay;
+      }
+      if (takeUp) {
         m.resultReady = false;
+        m.inFlight = false;
+        m.resultRecord.available = r.time;
         if (m.resultRecord.source != PlanSource::None) {
           std::swap(m.plan, m.result);
           m.planNode = m.resultNode;
@@ -385,11 +413,16 @@ void Controller::step(robot::RobotInterface& robotInterface) {
     cmd.tau = ramp * m.standingTau;
     cmd.kp.setConstant(config_.kp);
     cmd.kd.setConstant(config_.kd);
-    for (auto& f : r.forces) f.setZero();
+    r.feet = r.feetTarget = feetNow;  // standing: every foot is its own target
+  }
+  if (r.mode != Mode::Walk) {  // no MPC plan or WBC solve at this tick
+    r.mpcForces = r.forces = r.compensation = constantFeet(NAN);
+    r.qpStatus = QpStatus::Optimal;
   }
   if (r.mode == Mode::Damping) {
     cmd = JointCommand::damping(config_.safety.dampingKd);
     r.planAge = -1;
+    r.feet = r.feetTarget = constantFeet(NAN);
   }
   m.previousContacts = r.contacts;
   robotInterface.send(cmd);

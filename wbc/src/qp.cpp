@@ -11,6 +11,7 @@ const char* toString(QpStatus s) {
     case QpStatus::Infeasible: return "infeasible";
     case QpStatus::NotConvex: return "not-convex";
     case QpStatus::MaxIterations: return "max-iterations";
+    case QpStatus::InvalidInput: return "invalid-input";
   }
   return "?";
 }
@@ -55,6 +56,10 @@ QpStatus QpSolver::solve(const QpMatrix& G, const QpVector& g, const QpConstrain
   iterations_ = 0;
   lambda_.setZero(me);
   mu_.setZero(mi);
+  x_.setZero(n);
+  if (!G.allFinite() || !g.allFinite() || !E.allFinite() || !e.allFinite() || !C.allFinite() || !c.allFinite()) {
+    return QpStatus::InvalidInput;
+  }
   lltG_.compute(G);
   if (lltG_.info() != Eigen::Success) return QpStatus::NotConvex;
   Ginv_.setIdentity(n, n);
@@ -102,6 +107,7 @@ QpStatus QpSolver::solve(const QpMatrix& G, const QpVector& g, const QpConstrain
       s = normal.dot(x_) - b;
       if (t2 <= t1) {  // full step: the constraint joins the active set
         const int q = static_cast<int>(N_.cols());
+        if (q >= n) return QpStatus::Infeasible;  // more than n independent normals: round-off has lost the set
         N_.conservativeResize(Eigen::NoChange, q + 1);
         N_.col(q) = normal;
         GN_.conservativeResize(Eigen::NoChange, q + 1);

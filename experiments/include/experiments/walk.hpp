@@ -1,5 +1,6 @@
 #pragma once
 // The main job: one closed-loop walk of the Solo-12 in Bullet with a chosen MPC, written to a run folder.
+#include <array>
 #include <atomic>
 #include <functional>
 #include <string>
@@ -14,7 +15,7 @@ namespace experiments {
 /// A run: the scenario, the controller and the simulation. Strict YAML (unknown keys are errors);
 /// defaults in experiments/configs/walk.yaml.
 struct WalkConfig {
-  std::string scenario = "forward";  ///< forward | s-curve | stand | custom (then `knots`) | offline
+  std::string scenario = "forward";  ///< forward | s-curve | stand | turn | custom (then `knots`) | offline
   /// With scenario "offline": the named scenario planned once, whole, by the Ipopt NLP (footstep variant,
   /// every foothold free); the walk then takes the plan's velocities (heading frame, every 0.2 s) as its
   /// reference, and the summary reports how far the robot's path strays from the planned one.
@@ -40,16 +41,31 @@ struct WalkConfig {
   ocp::VelocityProfile profile() const;
 };
 
+/// The tracking of one component of the velocity command (forward, lateral or yaw rate). Its hold phase
+/// is the longest stretch between knots where the component stays at its peak |value| with one sign
+/// (forward: v_x 4–6 s; s-curve: v_x 3–9 s, ω_z 3–4 s); an uncommanded component (zero throughout)
+/// holds over the whole walk.
+struct ComponentTracking {
+  bool commanded = false;   ///< non-zero somewhere in the reference
+  double peak = 0.0;        ///< its value of largest magnitude (m/s or rad/s)
+  double holdStart = 0.0, holdEnd = 0.0;  ///< s of walking time
+  double rmsHold = 0.0, rmsWalk = 0.0;    ///< RMS error against the reference: hold phase, whole walk
+};
+
 /// What a run measured. Velocities of the base in its heading frame (forward, lateral, yaw rate) from
-/// the simulation's ground truth. The hold phase is the longest stretch where the reference forward
-/// velocity stays at its maximum (forward: 4–6 s; s-curve: 3–9 s; stand: the whole run).
+/// the simulation's ground truth. The run's hold phase is that of the forward velocity when it is
+/// commanded, else of the first commanded component (stand: the whole walk); oscillations are measured
+/// over it.
 struct WalkSummary {
   std::string mpc;                 ///< e.g. "footsteps-ipopt"
   bool fell = false;               ///< base below 0.1 m, tilt over 0.8 rad, or damping mode entered
   std::string dampingReason;
   double walkedSeconds = 0.0, distance = 0.0;  ///< walking time simulated, base distance travelled (m)
   double holdStart = 0.0, holdEnd = 0.0;       ///< the hold phase (s of walking time)
-  double rmsForward = 0.0, rmsLateral = 0.0, rmsYawRate = 0.0;  ///< hold phase, against the reference
+  std::array<ComponentTracking, 3> tracking;   ///< v_x, v_y, ω_z
+  double rmsForward = 0.0, rmsLateral = 0.0, rmsYawRate = 0.0;  ///< tracking[i].rmsHold
+  /// "v_x up to 0.80 m/s, ω_z ±0.80 rad/s" (or "standing still").
+  std::string commanded;
   double oscillationForward = 0.0;  ///< half peak-to-peak of the forward velocity in the hold phase (m/s)
   double oscillationRoll = 0.0, oscillationPitch = 0.0;  ///< half peak-to-peak in the hold phase (rad)
   double minHeight = 0.0;           ///< lowest base height while walking (m)
@@ -59,6 +75,7 @@ struct WalkSummary {
   double frictionViolation = 0.0;   ///< largest (|f_t| − μ f_n)⁺ of the applied (Bullet) foot forces, μ of the MPC (N)
   double plannedFrictionViolation = 0.0, plannedKinematicViolation = 0.0;  ///< of the primary solver's plans used (N, m²)
   double solveMedian = 0.0, solveP99 = 0.0, solveMax = 0.0;  ///< primary solver wall time per update (s)
+  double solveModelMedian = 0.0, solveModelP99 = 0.0;        ///< its declared (time_model) compute time (s)
   double wallSeconds = 0.0, realTimeFactor = 0.0;
   double planDeviation = 0.0, planDeviationEnd = 0.0;  ///< offline: largest / final horizontal distance of the
                                                        ///< base's displacement from the plan's CoM displacement (m)

@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -67,6 +68,33 @@ struct OcpConfig {
                         {"heuristic_gain", heuristicGain}, {"heuristic_clamp", heuristicClamp}}) {
       require(std::isfinite(w) && w >= 0.0, k, w, ">= 0");
     }
+  }
+};
+
+/// What decides a solve's lateness and deadlines: the declared SolveTimeModel (simulated runs:
+/// deterministic) or the wall clock (real-time runs).
+enum class SolveClock { Model, Wall };
+SolveClock parseSolveClock(const std::string& name);  ///< "model", "wall"; throws naming the value
+
+/// The declared compute time of a solver, t = setup + per_iteration × iterations (s): what a solve is
+/// taken to cost in a simulated run, so that lateness and iteration budgets do not depend on the
+/// machine or its load. Defaults are measured medians of the footstep MPC on the reference machine
+/// (Xeon 2.6 GHz, one core); each solver's settings carry its own.
+struct SolveTimeModel {
+  double setup = 0.0, perIteration = 0.0;
+  double seconds(int iterations) const { return setup + perIteration * iterations; }
+  /// The most iterations whose modelled time fits in `budget` s (at least 1).
+  int iterationsWithin(double budget) const {
+    return perIteration > 0.0 ? std::max(1, static_cast<int>(std::floor((budget - setup) / perIteration))) : 1 << 30;
+  }
+  template <class V>
+  void fields(V& v) {
+    v("setup", setup);
+    v("per_iteration", perIteration);
+  }
+  void validate() const {
+    require(setup >= 0.0 && setup <= 10.0, "setup", setup, "in [0, 10] s");
+    require(perIteration >= 0.0 && perIteration <= 10.0, "per_iteration", perIteration, "in [0, 10] s");
   }
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 
 #include "robot/config.hpp"
+#include "ocp/config.hpp"
 #include "ocp/types.hpp"
 
 namespace ocp {
@@ -51,6 +52,7 @@ struct DdpSettings {
   double regularizationMin = 1e-9, regularizationMax = 1e9, regularizationFactor = 10.0;
   double acceptStep = 0.1;       ///< Armijo: actual ≥ acceptStep × expected decrease
   double minStep = 1.0 / 1024.0; ///< smallest line-search step
+  SolveTimeModel timeModel{2.5e-4, 4e-5};  ///< declared compute time of an MPC update (s)
 
   template <class V>
   void fields(V& v) {
@@ -62,10 +64,11 @@ struct DdpSettings {
     v("regularization_factor", regularizationFactor);
     v("accept_step", acceptStep);
     v("min_step", minStep);
+    v("time_model", timeModel);
   }
   void validate() const {
     using robot::config::require;
-    require(maxIterations >= 0, "max_iterations", maxIterations, ">= 0");
+    require(maxIterations >= 0 && maxIterations <= 10000, "max_iterations", maxIterations, "in [0, 10000]");
     require(stopTolerance >= 0.0, "stop_tolerance", stopTolerance, ">= 0");
     require(regularizationMin > 0.0 && regularizationMin < regularizationMax, "regularization_min", regularizationMin,
             "> 0 and below regularization_max");

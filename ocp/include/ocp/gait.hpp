@@ -6,13 +6,15 @@
 
 namespace ocp {
 
-enum class GaitType { Static, Trot, Walk, Pace, Bound };
-GaitType parseGait(const std::string& name);  ///< "static", "trot", "walk", "pace", "bound"; throws naming the value
+/// The gaits offered: each walks the shipped scenarios in Bullet (tests/experiments). Pace and bound
+/// are not offered: with this MPC and WBC the robot fell within 0.6–0.9 s of the forward scenario.
+enum class GaitType { Static, Trot, Walk };
+/// "static", "trot", "walk"; throws std::invalid_argument naming the value ("pace" and "bound" with why).
+GaitType parseGait(const std::string& name);
 
 /// A periodic contact pattern of `nodesPerPeriod` MPC nodes (FL, FR, HL, HR), rolled one node per MPC
-/// update. Trot: FL+HR in stance for the first half period, then FR+HL; pace: the left pair then the
-/// right; bound: the front pair then the hind; walk: one foot in swing per quarter (FL, HR, FR, HL);
-/// static: all four in stance.
+/// update. Trot: FL+HR in stance for the first half period, then FR+HL; walk: one foot in swing per
+/// quarter (FL, HR, FR, HL); static: all four in stance (standing only: no foot ever moves).
 class GaitSchedule {
  public:
   explicit GaitSchedule(GaitType type, int nodesPerPeriod = 24);

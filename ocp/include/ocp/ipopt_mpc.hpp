@@ -17,11 +17,16 @@ std::mutex& ipoptMutex();
 /// Ipopt's options by Ipopt's own names (values as text: each is applied as an integer, a number or
 /// a string, whichever Ipopt accepts; an option Ipopt rejects is an error naming it).
 struct IpoptSettings {
-  double deadline = 0.015;  ///< s of wall time per warm-started update (Ipopt 3.11 has none of its own); 0: none
-  /// s of wall time for a cold start (the first update, or after a failure); 0: none. Longer than
+  /// s per warm-started update (Ipopt 3.11 has no deadline of its own); 0: none. On the model clock it
+  /// is an iteration budget, timeModel.iterationsWithin(deadline); on the wall clock, a time limit.
+  double deadline = 0.015;
+  /// s for a cold start (the first update, or after a failure), likewise; 0: none. Longer than
   /// `deadline`, so that a cold start can finish and seed the warm starts (the caller may still reject
   /// the late plan and use its fallback meanwhile).
   double coldDeadline = 0.1;
+  /// Declared compute time of an update: the footstep MPC's measured cost in the closed loop on the reference machine
+  /// (MUMPS's analysis and the function evaluations, then each iteration).
+  SolveTimeModel timeModel{2.5e-3, 2.4e-3};
   bool warmStart = true;    ///< start from the previous solution shifted, primal and dual
   std::map<std::string, std::string> options = {
       {"tol", "1e-6"}, {"max_iter", "100"}, {"mu_strategy", "monotone"}, {"hessian_approximation", "exact"},
@@ -38,13 +43,14 @@ struct IpoptSettings {
   void fields(V& v) {
     v("deadline", deadline);
     v("cold_deadline", coldDeadline);
+    v("time_model", timeModel);
     v("warm_start", warmStart);
     v("options", options);
     v("warm_options", warmOptions);
   }
   void validate() const {
-    robot::config::require(deadline >= 0.0, "deadline", deadline, ">= 0 s");
-    robot::config::require(coldDeadline >= 0.0, "cold_deadline", coldDeadline, ">= 0 s");
+    robot::config::require(deadline >= 0.0 && deadline <= 3600.0, "deadline", deadline, "in [0, 3600] s");
+    robot::config::require(coldDeadline >= 0.0 && coldDeadline <= 3600.0, "cold_deadline", coldDeadline, "in [0, 3600] s");
   }
 };
 
@@ -54,9 +60,13 @@ struct IpoptSettings {
 /// f_min ≤ f_z ≤ f_max (variable bounds), and ‖sh − r‖² ≤ d_lim² for stance feet at nodes 1..N; the
 /// objective keeps ℓ_x, ℓ_f and ℓ_r. Exact Jacobian and Hessian of the Lagrangian from the formulation,
 /// sparsity probed from it once per contact sequence.
+///
+/// The clock decides what the deadlines mean: SolveClock::Model (simulation, tests, benchmarks) turns
+/// them into iteration budgets, so that a solve's outcome never depends on the machine's load;
+/// SolveClock::Wall (real-time runs) stops Ipopt when the wall-clock deadline passes.
 class IpoptMpc final : public CentroidalMpc {
  public:
-  IpoptMpc(const CentroidalFormulation& formulation, const IpoptSettings& settings);
+  IpoptMpc(const CentroidalFormulation& formulation, const IpoptSettings& settings, SolveClock clock = SolveClock::Model);
   ~IpoptMpc() override;
   const MpcSolution& update(const MpcInput& input, const GaitSchedule& gait) override;
   void reset() override;

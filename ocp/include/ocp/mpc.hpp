@@ -24,7 +24,8 @@ struct MpcSolution {
   const char* status = "";  ///< the solver's status word (a literal: no allocation)
   int iterations = 0;
   double cost = 0.0;
-  double solveSeconds = 0.0;
+  double solveSeconds = 0.0;  ///< wall time of the update (logs only: nothing in a simulated run depends on it)
+  double modelSeconds = 0.0;  ///< the solver's declared compute time for its iterations (SolveTimeModel)
   FootVectors forces = zeroFeet();                    ///< node 0 (N, MPC frame); zero on swing feet
   std::vector<Contacts> contacts;                          ///< node 0..N
   std::vector<std::array<Vector3, kFeet>> footholds;       ///< node 0..N: heuristic, or optimised (footsteps)
@@ -32,6 +33,10 @@ struct MpcSolution {
   std::vector<Vector12> states;                            ///< predicted x_0..x_N
   std::vector<Vector12> reference;                         ///< x*_0..x*_N
 };
+
+/// The multiple of 2π to add to the yaw of a previous plan whose state at the current time has yaw
+/// `previousYaw`, so that it continues the heading `yaw` of x0 across ±π: warm starts shift by it.
+double yawUnwrapOffset(double yaw, double previousYaw);
 
 /// The node data of one MPC update, shared by every transcription: the reference, the heuristic
 /// footholds, one NodeSpec per node 0..N, and the feet touching down at each node (k ≥ 1).

@@ -25,9 +25,18 @@ class VelocityProfile {
       v("vy", vy);
       v("wz", wz);
     }
+    /// Limits: 0 ≤ t ≤ 3600 s, |vx|, |vy| ≤ 3 m/s, |wz| ≤ 10 rad/s (beyond any gait of the robot).
+    void validate() const {
+      robot::config::require(t >= 0.0 && t <= 3600.0, "t", t, "in [0, 3600] s");
+      robot::config::require(std::abs(vx) <= 3.0, "vx", vx, "in [-3, 3] m/s");
+      robot::config::require(std::abs(vy) <= 3.0, "vy", vy, "in [-3, 3] m/s");
+      robot::config::require(std::abs(wz) <= 10.0, "wz", wz, "in [-10, 10] rad/s");
+    }
   };
+  /// Throws std::invalid_argument on no knots, a non-finite value or knot times that do not increase.
   explicit VelocityProfile(std::vector<Knot> knots);
-  /// The scenarios of the paper's Section V-B: "forward", "s-curve", and "stand".
+  /// The scenarios of the paper's Section V-B, "forward" and "s-curve", and "stand" and "turn" (in place
+  /// at 1 rad/s, three revolutions).
   static VelocityProfile named(const std::string& name);
   Twist2d at(double t) const;
   /// The end of the run: last knot + 1 s.

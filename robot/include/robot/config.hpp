@@ -7,12 +7,14 @@
 //     void validate() const { config::require(lateralFriction >= 0, "lateral_friction", lateralFriction, ">= 0"); }
 //   };
 //
-// load() reads a file into it (absent keys keep their defaults; an unknown key, a wrong type or a
-// failed validate() is a ConfigError naming the file, the key path and the value); save() writes the
-// resolved config back, so every run folder holds exactly what ran.
+// load() reads a file into it (absent keys keep their defaults; an unknown key, a wrong type, a
+// non-finite number or a failed validate() is a ConfigError naming the file, the key path and the
+// value; a map of open keys merges into its defaults key by key); save() writes the resolved config
+// back, so every run folder holds exactly what ran.
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -114,12 +116,16 @@ class Reader {
       value.resize(n);
       for (int i = 0; i < n; ++i) readValue(node[i], path + "[" + std::to_string(i) + "]", value[i]);
     } else if constexpr (IsMap<T>::value) {
-      // an open set of keys (e.g. a solver's own option names): checked by whoever applies them
+      // an open set of keys (e.g. a solver's own option names), checked by whoever applies them. It
+      // merges into the defaults key by key; a null value (`key: ~`) removes a default key.
       if (!node.IsMap()) throw ConfigError("key '" + path + "': expected a mapping");
-      value.clear();
       for (const auto& kv : node) {
         const std::string key = kv.first.as<std::string>();
-        typename T::mapped_type item{};
+        if (kv.second.IsNull()) {
+          value.erase(key);
+          continue;
+        }
+        typename T::mapped_type item = value.count(key) ? value.at(key) : typename T::mapped_type{};
         readValue(kv.second, join(path, key), item);
         value[key] = item;
       }
@@ -139,6 +145,9 @@ class Reader {
         s << "key '" << path << "': cannot read " << YAML::Dump(node) << " as "
           << (std::is_same_v<T, bool> ? "a boolean" : std::is_arithmetic_v<T> ? "a number" : "a string");
         throw ConfigError(s.str());
+      }
+      if constexpr (std::is_floating_point_v<T>) {
+        if (!std::isfinite(value)) throw ConfigError("key '" + path + "' = " + YAML::Dump(node) + ": must be a finite number");
       }
     }
   }

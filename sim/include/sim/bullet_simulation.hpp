@@ -12,7 +12,8 @@ namespace sim {
 struct GroundTruth {
   robot::ConfigVector q;    ///< 19: base pose in W (base_link origin), joints
   robot::TangentVector v;   ///< 18: base twist in the base frame (the model's convention), joint rates
-  std::array<robot::Vector3, 4> footForces{};  ///< ground reaction on each foot, W (N), mean over the last control period
+  std::array<robot::Vector3, 4> footForces{robot::Vector3::Zero(), robot::Vector3::Zero(), robot::Vector3::Zero(),
+                                           robot::Vector3::Zero()};  ///< ground reaction on each foot, W (N), mean over the last control period
   std::array<bool, 4> footContact{};           ///< foot touched the ground during the last control period
   robot::JointVector torques = robot::JointVector::Zero();  ///< joint torques applied in the last physics step (N·m)
 };

@@ -3,6 +3,7 @@
 // (every dt_mpc) → swing-foot trajectories → whole-body control → joint command, at the control rate,
 // with the start-up, the safety checks and the fallback chain of the hardware runs.
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,7 +42,8 @@ struct SafetyConfig {
 };
 
 /// Makes a fraction of the primary MPC solves fail ("fail": not solved, status "injected failure") or
-/// run late ("late": solved, then held past the budget), drawn from a seeded generator.
+/// run late ("late": solved, then taken to last 1.25 × the budget: held that long on the wall clock),
+/// drawn from a seeded generator.
 struct FaultConfig {
   double fraction = 0.0;
   std::string mode = "fail";
@@ -63,9 +65,15 @@ struct FaultConfig {
 struct ControllerConfig {
   std::string variant = "footsteps";  ///< linear | nonlinear | footsteps
   std::string solver = "ddp";         ///< ddp | ipopt
-  std::string mpcMode = "sync";       ///< sync (deterministic) | thread (latest result picked up when ready)
+  /// sync: solved within the control tick that requests it | thread: in its own thread, the plan taken up
+  /// when it is ready (model timing: at the tick its modelled compute time ends)
+  std::string mpcMode = "sync";
+  /// What time a solve takes: "model" (simulation: each solver's declared time_model applied to its
+  /// iterations, deadlines as iteration budgets; the run is deterministic under any load) | "wall"
+  /// (real-time runs: measured time, wall-clock deadlines)
+  std::string timing = "model";
   bool fallback = true;               ///< Ipopt → DDP → shifted plan → damping; off: the primary alone
-  double mpcBudget = 0.02;            ///< s of wall time: a slower solve is late and rejected
+  double mpcBudget = 0.02;            ///< s (on the timing clock): a slower primary solve is late and rejected
   std::string gait = "trot";
   double kp = 3.0, kd = 0.3;          ///< joint PD of the motor boards (N·m/rad, N·m·s/rad)
   double hold = 0.5;                  ///< s of start-up: PD on q_init, standing torques ramped in
@@ -83,6 +91,7 @@ struct ControllerConfig {
     v("variant", variant);
     v("solver", solver);
     v("mpc_mode", mpcMode);
+    v("timing", timing);
     v("fallback", fallback);
     v("mpc_budget", mpcBudget);
     v("gait", gait);
@@ -116,7 +125,9 @@ struct MpcRecord {
   const char* primaryStatus = "";
   bool primaryOk = false, primaryLate = false, injected = false;
   int iterations = 0;          ///< of the plan used (0 for shifted)
-  double primarySeconds = 0.0, backupSeconds = 0.0;  ///< wall time
+  double primarySeconds = 0.0, backupSeconds = 0.0;  ///< wall time (logs only)
+  double primaryModelSeconds = 0.0, backupModelSeconds = 0.0;  ///< declared compute time (time_model)
+  double available = 0.0;      ///< controller time at which the plan was taken up
   double frictionViolation = 0.0, kinematicViolation = 0.0;  ///< of the plan used (N, m²)
 };
 
@@ -128,8 +139,10 @@ struct TickRecord {
   robot::BaseEstimate estimate;
   Contacts contacts{};
   int planAge = -1;                 ///< nodes since the plan in use was requested (−1: none)
-  FootVectors mpcForces{}, forces{}, compensation{};
-  FootVectors feet{}, feetTarget{};  ///< foot positions from the estimate and swing targets (stance: the foot), W
+  /// Undefined entries are NaN (written as empty cells): the MPC and WBC forces outside walking, the
+  /// feet and their targets in damping (no estimate is computed there).
+  FootVectors mpcForces = constantFeet(NAN), forces = constantFeet(NAN), compensation = constantFeet(NAN);
+  FootVectors feet = constantFeet(NAN), feetTarget = constantFeet(NAN);  ///< from the estimate; swing targets (stance: the foot), W
   robot::JointCommand command;
   QpStatus qpStatus = QpStatus::Optimal;
 };

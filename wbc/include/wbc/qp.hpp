@@ -13,7 +13,8 @@ using QpVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxQpVariables, 1>
 using QpConstraints = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxQpVariables, kMaxQpConstraints>;
 using QpBounds = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxQpConstraints, 1>;
 
-enum class QpStatus { Optimal, Infeasible, NotConvex, MaxIterations };
+/// InvalidInput: a NaN or infinite entry in the problem (nothing is solved).
+enum class QpStatus { Optimal, Infeasible, NotConvex, MaxIterations, InvalidInput };
 const char* toString(QpStatus s);
 
 /// min ½ xᵀGx + gᵀx  subject to  Eᵀx = e (equalities),  Cᵀx ≥ c (inequalities), G symmetric positive

@@ -15,6 +15,11 @@ using robot::Vector3;
 using robot::Vector6;
 using FootVectors = std::array<Vector3, 4>;
 using Contacts = std::array<bool, 4>;
+/// Four vectors of one value each (Eigen's own default constructor leaves them uninitialised).
+inline FootVectors constantFeet(double value) {
+  const Vector3 c = Vector3::Constant(value);
+  return {c, c, c, c};
+}
 
 struct WbcConfig {
   double kp = 10.0;            ///< task position gain (1/s²)
@@ -39,13 +44,13 @@ struct WbcConfig {
   }
   void validate() const {
     using robot::config::require;
-    require(kp >= 0.0, "kp", kp, ">= 0");
-    require(kd >= 0.0, "kd", kd, ">= 0");
-    require(damping > 0.0, "damping", damping, "> 0");
-    require(baseWeight > 0.0, "base_weight", baseWeight, "> 0");
-    require(forceWeight > 0.0, "force_weight", forceWeight, "> 0");
-    require(mu > 0.0, "mu", mu, "> 0");
-    require(fzMax > 0.0, "fz_max", fzMax, "> 0");
+    require(kp >= 0.0 && kp <= 1e4, "kp", kp, "in [0, 1e4] 1/s²");
+    require(kd >= 0.0 && kd <= 1e3, "kd", kd, "in [0, 1e3] 1/s");
+    require(damping > 0.0 && damping <= 1.0, "damping", damping, "in (0, 1]");
+    require(baseWeight > 0.0 && baseWeight <= 1e6, "base_weight", baseWeight, "in (0, 1e6]");
+    require(forceWeight > 0.0 && forceWeight <= 1e6, "force_weight", forceWeight, "in (0, 1e6]");
+    require(mu > 0.0 && mu <= 10.0, "mu", mu, "in (0, 10]");
+    require(fzMax > 0.0 && fzMax <= 1000.0, "fz_max", fzMax, "in (0, 1000] N");
   }
 };
 
@@ -54,8 +59,8 @@ struct WbcConfig {
 /// one swing matter, so its drift is harmless). Feet order FL, FR, HL, HR.
 struct WbcInput {
   Contacts contacts{};       ///< stance flags
-  FootVectors forces{};      ///< f_MPC of stance feet, W axes (N)
-  FootVectors feetPosition{}, feetVelocity{}, feetAcceleration{};  ///< swing-foot targets in W (stance: ignored)
+  FootVectors forces = constantFeet(0.0);  ///< f_MPC of stance feet, W axes (N)
+  FootVectors feetPosition = constantFeet(0.0), feetVelocity = constantFeet(0.0), feetAcceleration = constantFeet(0.0);  ///< swing-foot targets in W (stance: ignored)
   ocp::Twist2d reference;    ///< v*: forward, lateral in the base heading frame, yaw rate
 };
 
@@ -65,8 +70,8 @@ struct WbcOutput {
   robot::JointVector v = robot::JointVector::Zero();    ///< v* (rad/s)
   robot::JointVector tau = robot::JointVector::Zero();  ///< τ_ff (N·m)
   Eigen::Matrix<double, 18, 1> ddq = Eigen::Matrix<double, 18, 1>::Zero();  ///< q̈_IK + [δq̈; 0]
-  FootVectors forces{};       ///< f_MPC + f_comp + δf, W axes (N)
-  FootVectors compensation{}; ///< f_comp
+  FootVectors forces = constantFeet(0.0);        ///< f_MPC + f_comp + δf, W axes (N)
+  FootVectors compensation = constantFeet(0.0);  ///< f_comp
   QpStatus qpStatus = QpStatus::Optimal;
   int qpIterations = 0;
 };
