@@ -15,6 +15,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SOLO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SOLO_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target of ours (scripts/test-sanitizers.sh):
+# any UB report is fatal.
+option(SOLO_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SOLO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings for our own targets only (third-party headers come in as SYSTEM).
 add_library(solo_warnings INTERFACE)
 target_compile_options(solo_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)

@@ -12,6 +12,7 @@ packages=(
   libsundials-dev
   libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  valgrind   # the memcheck test of a short walk
   # the notebooks (executed headless by the tests) and the Slurm path of the sweeps (tested on localhost)
   python3-pandas python3-matplotlib jupyter-core jupyter-nbconvert python3-nbconvert python3-nbclient python3-ipykernel
   slurm-wlm munge

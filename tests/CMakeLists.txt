@@ -40,3 +40,12 @@ set_tests_properties(experiments.SlurmJobArray PROPERTIES SKIP_RETURN_CODE 77 TI
 add_test(NAME experiments.SlurmTestLeavesNothingBehind
          COMMAND bash -c "! pgrep -x slurmctld && ! pgrep -x slurmd && ! pgrep -x munged && ! ls -d /tmp/solo12-slurm-test.* 2> /dev/null && [ ! -e /etc/slurm/slurm.conf ]")
 set_tests_properties(experiments.SlurmTestLeavesNothingBehind PROPERTIES FIXTURES_REQUIRED slurm_ran RUN_SERIAL TRUE)
+
+# valgrind's memcheck on a short walk: no use of uninitialised memory, no invalid access
+add_test(NAME experiments.MemcheckOfAShortWalk COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test-memcheck.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(experiments.MemcheckOfAShortWalk PROPERTIES TIMEOUT 600)
+
+# every tool prints its usage and exits 0 on --help
+foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_model_summary)
+  add_test(NAME tools.${tool}.Help COMMAND bash -c "out=$($<TARGET_FILE:${tool}> --help) && grep -q '^usage: ' <<< \"$out\"")
+endforeach()

@@ -25,11 +25,12 @@ std::string runFolder(const std::string& name) {
 
 WalkSummary walk(const WalkConfig& config, const std::string& name) {
   const WalkSummary s = experiments::runWalk(config, runFolder(name));
-  std::printf("%-28s fell %d  rms vx %.3f vy %.3f wz %.3f  osc vx %.3f  tau p99 %.2f peak %.2f  friction plan %.2g applied %.2f N  "
-              "solve median %.2f ms  primary fails %d / %d  ddp %d shifted %d\n",
-              name.c_str(), s.fell, s.rmsForward, s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.torqueP99, s.peakTorque,
-              s.plannedFrictionViolation, s.frictionViolation, 1e3 * s.solveMedian, s.stats.primaryFailures,
-              s.stats.mpcUpdates, s.stats.ddpFallbacks, s.stats.shiftedFallbacks);
+  std::printf("%-28s fell %d  rms vx %.3f vy %.3f wz %.3f  osc vx %.3f roll %.3f pitch %.3f  tau p99 %.2f peak %.2f  "
+              "friction plan %.2g applied %.2f N  solve median %.2f ms (modelled %.2f)  primary fails %d / %d  ddp %d shifted %d\n",
+              name.c_str(), s.fell, s.rmsForward, s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll,
+              s.oscillationPitch, s.torqueP99, s.peakTorque, s.plannedFrictionViolation, s.frictionViolation,
+              1e3 * s.solveMedian, 1e3 * s.solveModelMedian, s.stats.primaryFailures, s.stats.mpcUpdates,
+              s.stats.ddpFallbacks, s.stats.shiftedFallbacks);
   return s;
 }
 
