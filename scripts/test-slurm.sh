@@ -3,7 +3,8 @@
 # every core), the tests' small sweep submitted by `solo12_experiment --slurm` as a job array, waited
 # for (sbatch --wait) and merged. Everything it starts and writes lives in one temporary folder (its
 # own slurm.conf through SLURM_CONF, its own munge key and socket): no system configuration is
-# written, and on exit, pass or fail, it stops the daemons it started and removes the folder.
+# written, and on exit, pass or fail, it stops the daemons it started (failing if one survives) and
+# removes the folder; its ports are its own, so that two test runs on one machine do not collide.
 # Needs root (slurmd runs jobs as their user); installs Debian's slurm-wlm and munge if missing.
 # Exit 77 (a skipped test for CTest) when not root.
 set -euo pipefail
@@ -18,12 +19,17 @@ work=$(mktemp -d /tmp/solo12-slurm-test.XXXXXX)
 chmod 755 "$work"
 pids=()
 cleanup() {
+  local status=$?
   for pid in "${pids[@]}"; do kill "$pid" 2> /dev/null || true; done
   for pid in "${pids[@]}"; do
     for _ in $(seq 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
     kill -9 "$pid" 2> /dev/null || true
+    sleep 0.1
+    if kill -0 "$pid" 2> /dev/null; then echo "daemon $pid still running after the test" >&2; status=1; fi
   done
   rm -rf "$work"
+  [ ! -e "$work" ] || { echo "$work left behind" >&2; status=1; }
+  exit "$status"
 }
 trap cleanup EXIT
 
@@ -40,6 +46,7 @@ pids+=("$(cat "$m_run/munged.pid")")
 
 # one node: this machine
 host=$(hostname -s)
+port=$((20000 + ($$ % 5000) * 2))  # per run: two test runs on one machine do not share the daemons' ports
 s=$work/slurm
 mkdir -p "$s/ctld" "$s/d"
 cat > "$s/slurm.conf" <<CONF
@@ -47,8 +54,8 @@ ClusterName=solo12test
 SlurmctldHost=$host
 SlurmUser=root
 SlurmdUser=root
-SlurmctldPort=16817
-SlurmdPort=16818
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
 AuthType=auth/munge
 CredType=cred/munge
 AuthInfo=socket=$m_run/munge.socket

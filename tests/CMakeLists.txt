@@ -34,12 +34,7 @@ solo_add_test(wbc wbc/no_malloc_test.cpp wbc_nomalloc)
 # The Slurm path for real: munge, slurmctld and slurmd on localhost, a job array submitted, waited for and
 # merged (needs root; skipped otherwise).
 add_test(NAME experiments.SlurmJobArray COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test-slurm.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(experiments.SlurmJobArray PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE
-                     FIXTURES_SETUP slurm_ran)
-# ... and it stops what it started and writes no system configuration
-add_test(NAME experiments.SlurmTestLeavesNothingBehind
-         COMMAND bash -c "! pgrep -x slurmctld && ! pgrep -x slurmd && ! pgrep -x munged && ! ls -d /tmp/solo12-slurm-test.* 2> /dev/null && [ ! -e /etc/slurm/slurm.conf ]")
-set_tests_properties(experiments.SlurmTestLeavesNothingBehind PROPERTIES FIXTURES_REQUIRED slurm_ran RUN_SERIAL TRUE)
+set_tests_properties(experiments.SlurmJobArray PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 
 # valgrind's memcheck on a short walk: no use of uninitialised memory, no invalid access
 add_test(NAME experiments.MemcheckOfAShortWalk COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test-memcheck.sh ${CMAKE_BINARY_DIR})

@@ -5,7 +5,10 @@ cold_deadline: 0.1       # s for a cold start (first update, after a failure): i
 time_model:              # declared compute time of an update, setup + per_iteration × iterations (s)
   setup: 2.5e-3          #   (footstep MPC in the closed loop, Xeon 2.6 GHz, one core: MUMPS analysis,
   per_iteration: 2.4e-3  #   evaluations; then each iteration)
+constraints: elastic     # elastic: kinematic rows with ℓ1 slacks (least violation when infeasible) | hard
+elastic_weight: 1.0e4    # ρ of the slacks, per m² (above the rows' multipliers: exact when feasible)
 warm_start: true         # start from the previous solution shifted one node, primal and dual
+feasible_at_deadline: 1.0e-6  # a deadline-stopped iterate violating no constraint by more is a plan (0: never)
 options:
   tol: 1e-6
   max_iter: 100

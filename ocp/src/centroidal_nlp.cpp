@@ -18,7 +18,7 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
   const int nxa = f_.nx();
   x0_ = x0;
   nodes_.assign(N + 1, Node{});
-  rayVariables_.clear();
+  nonNegative_.clear();
   const double mu = f_.config().mu;
   rays_ << mu, mu, -mu, -mu, mu, -mu, mu, -mu, 1.0, 1.0, 1.0, 1.0;
   n_ = m_ = 0;
@@ -43,8 +43,13 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
     if (k >= 1) nd.x = n_, n_ += 12;
     if (k < N) {
       nd.u = n_;
-      for (int j = 0; j < nd.nl(); ++j) rayVariables_.push_back(n_ + j);
+      for (int j = 0; j < nd.nl(); ++j) nonNegative_.push_back(n_ + j);
       n_ += nd.nl();
+    }
+    if (elastic && k >= 1) {  // beside the node's own variables: the KKT matrix stays banded
+      nd.slack = n_;
+      for (int j = 0; j < stanceCount(c); ++j) nonNegative_.push_back(n_ + j);
+      n_ += stanceCount(c);
     }
     nd.localToGlobal.assign(nxa + nd.nl(), -1);
     for (int j = 0; j < 12; ++j) nd.localToGlobal[j] = nd.x >= 0 ? nd.x + j : -1;
@@ -168,6 +173,7 @@ void CentroidalNlp::probeSparsity() {
         }
         ++j;
       }
+      if (nd.slack >= 0) nd.jacSlack = nnzJac_, nnzJac_ += stanceCount(nd.spec.contacts);  // −s
     }
     nodeHessian(nd, xa, u, 1.0, lam.data(), H);
     for (int a = 0; a < nloc; ++a) {
@@ -206,6 +212,25 @@ void CentroidalNlp::coldStart(const Horizon& h) {
       x[nd.u + j] = weight / nc / kRays;
       zL[nd.u + j] = 1e-3;
     }
+    for (int j = 0; nd.slack >= 0 && j < nc; ++j) x[nd.slack + j] = 0.0, zL[nd.slack + j] = 1e-3;
+  }
+}
+
+double CentroidalNlp::costAt(const double* z) const {
+  double cost = 0.0;
+  StateVector xa;
+  ControlVector u;
+  for (const Node& nd : nodes_) {
+    localPoint(nd, z, xa, u);
+    cost += f_.trackingCost(nd.spec, xa, nullptr, nullptr) + f_.footholdCost(nd.spec, xa, nullptr, nullptr);
+    if (!nd.terminal) cost += f_.forceCost(nd.spec, u, nullptr, nullptr);
+  }
+  return cost;
+}
+
+void CentroidalNlp::zeroSlacks() {
+  for (const Node& nd : nodes_) {
+    for (int j = 0; nd.slack >= 0 && j < stanceCount(nd.spec.contacts); ++j) x[nd.slack + j] = 0.0;
   }
 }
 
@@ -260,7 +285,7 @@ bool CentroidalNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Numb
                                     Ipopt::Number* gl, Ipopt::Number* gu) {
   std::fill(xl, xl + n_, -kInfinity);
   std::fill(xu, xu + n_, kInfinity);
-  for (int i : rayVariables_) xl[i] = 0.0;
+  for (int i : nonNegative_) xl[i] = 0.0;
   for (const Node& nd : nodes_) {
     const int nc = stanceCount(nd.spec.contacts);
     if (nd.dyn >= 0) {
@@ -293,13 +318,9 @@ bool CentroidalNlp::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number*
 }
 
 bool CentroidalNlp::eval_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number& obj) {
-  obj = 0.0;
-  StateVector xa;
-  ControlVector u;
+  obj = costAt(z);
   for (const Node& nd : nodes_) {
-    localPoint(nd, z, xa, u);
-    obj += f_.trackingCost(nd.spec, xa, nullptr, nullptr) + f_.footholdCost(nd.spec, xa, nullptr, nullptr);
-    if (!nd.terminal) obj += f_.forceCost(nd.spec, u, nullptr, nullptr);
+    for (int j = 0; nd.slack >= 0 && j < stanceCount(nd.spec.contacts); ++j) obj += elasticWeight * z[nd.slack + j];
   }
   return std::isfinite(obj);
 }
@@ -317,6 +338,7 @@ bool CentroidalNlp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipop
     for (int c = 0; c < nxa; ++c) {
       if (nd.localToGlobal[c] >= 0) grad[nd.localToGlobal[c]] += gx[c];
     }
+    for (int j = 0; nd.slack >= 0 && j < stanceCount(nd.spec.contacts); ++j) grad[nd.slack + j] = elasticWeight;
     if (nd.terminal) continue;
     gu.setZero(nd.nu());
     f_.forceCost(nd.spec, u, &gu, nullptr);
@@ -342,7 +364,9 @@ bool CentroidalNlp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::In
     }
     if (nd.kin >= 0) {
       for (int i = 0, j = 0; i < kFeet; ++i) {
-        if (nd.spec.contacts[i]) g[nd.kin + j++] = f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr);
+        if (!nd.spec.contacts[i]) continue;
+        g[nd.kin + j] = f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr) - (nd.slack >= 0 ? z[nd.slack + j] : 0.0);
+        ++j;
       }
     }
   }
@@ -362,6 +386,9 @@ bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt
       for (const Entry& en : nd.jacDynamics) iRow[en.index] = nd.dyn + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
       for (const Entry& en : nd.jacFriction) iRow[en.index] = nd.fric + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
       for (const Entry& en : nd.jacKinematic) iRow[en.index] = nd.kin + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
+      for (int j = 0; nd.jacSlack >= 0 && j < stanceCount(nd.spec.contacts); ++j) {
+        iRow[nd.jacSlack + j] = nd.kin + j, jCol[nd.jacSlack + j] = nd.slack + j;
+      }
     }
     return true;
   }
@@ -394,6 +421,7 @@ bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt
           if (en.localRow == row) values[en.index] = g[en.localCol];
         }
       }
+      if (nd.jacSlack >= 0) std::fill(values + nd.jacSlack, values + nd.jacSlack + row + 1, -1.0);
     }
   }
   return true;
@@ -429,12 +457,13 @@ void CentroidalNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index, 
   std::copy(lambda0, lambda0 + m_, lambda.begin());
 }
 
-bool CentroidalNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number,
+bool CentroidalNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number inf_pr,
                                           Ipopt::Number, Ipopt::Number mu, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                                           Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                                           Ipopt::IpoptCalculatedQuantities*) {
   iterations = iter;
   finalMu = mu;
+  primalInfeasibility = inf_pr;
   if (std::chrono::steady_clock::now() > deadline) {
     deadlineHit = true;
     return false;

@@ -18,6 +18,12 @@ class CentroidalNlp final : public Ipopt::TNLP {
  public:
   explicit CentroidalNlp(const CentroidalFormulation& f) : f_(f) {}
 
+  /// Elastic (exact-penalty) mode, set before setup(): every kinematic row gets a slack s ≥ 0,
+  /// ‖sh − r‖² − d_lim² ≤ s, with ρ s added to the objective (ρ = elasticWeight, per m²). With ρ above the
+  /// rows' multipliers the plan is the hard-constrained one whenever that exists, else the least-violating.
+  bool elastic = false;
+  double elasticWeight = 1e4;
+
   /// Lays out the variables and constraints of this horizon and probes their sparsity. `feet`: where
   /// the feet in stance at node 0 stand (their footholds are fixed).
   void setup(const Vector12& x0, const Horizon& horizon, const FootVectors& feet);
@@ -30,6 +36,11 @@ class CentroidalNlp final : public Ipopt::TNLP {
   int rowDynamics(int k) const { return nodes_[k].dyn; }
   int rowForce(int k) const { return nodes_[k].fric; }  ///< 1 row (f_min ≤ f_z ≤ f_max) per stance foot, foot order
   int rowKinematic(int k) const { return nodes_[k].kin; }  ///< 1 row per stance foot, foot order
+  int varSlack(int k) const { return nodes_[k].slack; }    ///< elastic: 1 slack per kinematic row (−1: none)
+  /// The OCP's own cost (ℓ_x, ℓ_f, ℓ_r, without the slacks' penalty) at the primal solution `x`.
+  double ocpCost() const { return costAt(x.data()); }
+  /// Zeroes the slacks of the starting point (the derivative checker's perturbed point).
+  void zeroSlacks();
   int numVariables() const { return n_; }
   int numConstraints() const { return m_; }
 
@@ -40,6 +51,7 @@ class CentroidalNlp final : public Ipopt::TNLP {
   Ipopt::SolverReturn solverStatus = Ipopt::UNASSIGNED;
   int iterations = 0;
   double finalMu = 0.0;
+  double primalInfeasibility = 0.0;  ///< Ipopt's inf_pr (largest constraint violation) at the last iterate
   /// Wall-clock deadline of the running solve (the intermediate callback stops Ipopt past it).
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   bool deadlineHit = false;
@@ -91,6 +103,7 @@ class CentroidalNlp final : public Ipopt::TNLP {
     std::array<int, kFeet> rVar{-1, -1, -1, -1};  // foothold pair in force at this node (stance feet)
     FootVectors rFixed = zeroFeet();    // footholds that are not variables
     int dyn = -1, fric = -1, kin = -1;
+    int slack = -1, jacSlack = -1;      // elastic: first slack variable, its first Jacobian entry
     int identity = -1;                  // first Jacobian entry of the identity on x_{k+1}
     std::vector<int> localToGlobal;     // local [x_aug (nx), u (nu)] → variable (−1: fixed)
     std::vector<Entry> jacDynamics, jacFriction, jacKinematic, hessian;
@@ -98,6 +111,7 @@ class CentroidalNlp final : public Ipopt::TNLP {
     int nl() const { return nu() / 3 * kRays; }             // the NLP's force variables: 4 ray weights per stance foot
   };
 
+  double costAt(const double* z) const;  // ℓ_x + ℓ_f + ℓ_r at the primal z
   // local evaluations of node k at the primal z
   void localPoint(const Node& node, const double* z, StateVector& xa, ControlVector& u) const;
   using LocalMatrix = BoundedMatrix<kMaxState + kFeet * kRays, kMaxState + kFeet * kRays>;
@@ -111,7 +125,7 @@ class CentroidalNlp final : public Ipopt::TNLP {
   std::vector<Node> nodes_;
   int n_ = 0, m_ = 0, nnzJac_ = 0, nnzHess_ = 0;
   std::vector<int> hessRow_, hessCol_;
-  std::vector<int> rayVariables_;  // the ray weights (≥ 0)
+  std::vector<int> nonNegative_;  // the ray weights and, elastic, the slacks (≥ 0)
   LocalMatrix Hlocal_;  // evaluation scratch (bounded: eval_* do not allocate)
 };
 

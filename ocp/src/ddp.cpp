@@ -324,6 +324,7 @@ DdpResult FddpSolver::solve(const DdpSettings& s) {
     result.stop = stop;
     result.cost = cost;
     result.gap = gap;
+    result.feasible = feasible;
     if (feasible && stop < s.stopTolerance) {
       result.status = DdpStatus::Converged;
       return result;

@@ -33,7 +33,7 @@ struct IpoptMpc::Impl {
     std::vector<Vector12> x, lamDyn;
     std::vector<FootVectors> r;
     std::vector<std::array<Eigen::Vector4d, kFeet>> w, zW;  // ray weights of the forces and their bound multipliers
-    std::vector<std::array<double, kFeet>> lamFz, lamKin;
+    std::vector<std::array<double, kFeet>> lamFz, lamKin, slack, zSlack;
     std::vector<Contacts> contacts, touchdown;
   } prev;
   MpcSolution solution;
@@ -48,8 +48,10 @@ struct IpoptMpc::Impl {
     for (const auto& [name, value] : settings.warmOptions) setOption(*app->Options(), name, value);  // checked
     setOption(*app->Options(), "warm_start_init_point", "no");
     nlp = new CentroidalNlp(formulation);
+    nlp->elastic = settings.constraints == "elastic";
+    nlp->elasticWeight = settings.elasticWeight;
     prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.w.resize(N + 1), prev.zW.resize(N + 1), prev.r.resize(N + 1);
-    prev.lamFz.resize(N + 1), prev.lamKin.resize(N + 1);
+    prev.lamFz.resize(N + 1), prev.lamKin.resize(N + 1), prev.slack.resize(N + 1), prev.zSlack.resize(N + 1);
     prev.contacts.resize(N + 1), prev.touchdown.resize(N + 1);
     solution.contacts.resize(N + 1);
     solution.footholds.resize(N + 1);
@@ -101,7 +103,10 @@ struct IpoptMpc::Impl {
       }
       if (p.rowKinematic(k) >= 0 && k + 1 <= N && prev.contacts[k + 1] == node.contacts) {
         for (int i = 0, j = 0; i < kFeet; ++i) {
-          if (node.contacts[i]) p.lambda[p.rowKinematic(k) + j++] = prev.lamKin[k + 1][i];
+          if (!node.contacts[i]) continue;
+          p.lambda[p.rowKinematic(k) + j] = prev.lamKin[k + 1][i];
+          if (p.varSlack(k) >= 0) p.x[p.varSlack(k) + j] = prev.slack[k + 1][i], p.zL[p.varSlack(k) + j] = prev.zSlack[k + 1][i];
+          ++j;
         }
       }
     }
@@ -122,6 +127,9 @@ struct IpoptMpc::Impl {
           prev.lamFz[k][i] = p.lambda[p.rowForce(k) + j];
         }
         if (p.rowKinematic(k) >= 0 && node.contacts[i]) prev.lamKin[k][i] = p.lambda[p.rowKinematic(k) + j];
+        if (p.varSlack(k) >= 0 && node.contacts[i]) {
+          prev.slack[k][i] = p.x[p.varSlack(k) + j], prev.zSlack[k][i] = p.zL[p.varSlack(k) + j];
+        }
         if (node.contacts[i]) ++j;
       }
       if (k < N) {
@@ -179,14 +187,21 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
   MpcSolution& s = m.solution;
   s.status = statusName(status, p.deadlineHit);
   s.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  if (p.deadlineHit && p.iterations > 0 && p.primalInfeasibility <= m.settings.feasibleAtDeadline) {
+    s.ok = true;
+    s.status = "feasible-at-deadline";
+  }
   s.iterations = p.iterations;
-  s.cost = p.objective;
+  s.cost = p.ocpCost();  // (Ipopt's own objective is of its relaxed bounds and includes ρ Σ s)
   p.readSolution(m.horizon, s);
-  if (s.ok) {
+  // A converged solve, or one its deadline (iteration budget) stopped, seeds the next warm start: the
+  // stopped iterate is interior and on its way (the next update continues from it instead of paying a
+  // cold start). Any other failure (infeasible, diverging, restoration failed) is never warm-started from.
+  if (s.ok || p.deadlineHit) {
     m.store();
     m.prev.valid = true;
   } else {
-    m.prev.valid = false;  // never warm-start from a failed solve
+    m.prev.valid = false;
   }
   s.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.modelSeconds = m.settings.timeModel.seconds(s.iterations);
@@ -200,6 +215,7 @@ std::string IpoptMpc::checkDerivatives(const MpcInput& input, const GaitSchedule
   m.prev.valid = false;
   m.startingPoint();
   for (double& v : m.nlp->x) v += 1e-2;  // away from the reference, where some terms vanish
+  m.nlp->zeroSlacks();  // (ρ s would make the objective ~1e4 and drown its small gradient entries in round-off)
   const std::string path = "/tmp/solo12_ipopt_derivative_check_" + std::to_string(::getpid()) + ".txt";
   {
     // Ipopt opens its output file in Initialize: a separate application

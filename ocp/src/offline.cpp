@@ -31,6 +31,8 @@ OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProf
   planFootholds(c, f.robot(), gait, h.xref, feet, Vector3::Zero(), {}, height, h.footholds, true);
   completeHorizon(f, gait, h);
   Ipopt::SmartPtr<CentroidalNlp> nlp = new CentroidalNlp(f);
+  nlp->elastic = settings.constraints == "elastic";
+  nlp->elasticWeight = settings.elasticWeight;
   nlp->setup(h.xref[0], h, feet);
   nlp->coldStart(h);
   OfflineTrajectory t;
@@ -50,7 +52,7 @@ OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProf
     plan.status = statusName(status, nlp->deadlineHit);
   }
   plan.iterations = nlp->iterations;
-  plan.cost = nlp->objective;
+  plan.cost = nlp->ocpCost();
   nlp->readSolution(h, plan);
   plan.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return t;

@@ -16,6 +16,7 @@
 #include "experiments/walk.hpp"
 #include "robot/robot.hpp"
 #include "sim/bullet_simulation.hpp"
+#include "support/scratch.hpp"
 
 namespace {
 
@@ -172,7 +173,8 @@ TEST(Fuzz, MutatedConfigsGiveAClearErrorOrAValidRun) {
 
 TEST(Fuzz, MutatedSweepFilesGiveAClearErrorOrASweep) {
   // a sweep that loads has every one of its runs' configs resolved and validated
-  const std::string path = (std::filesystem::temp_directory_path() / "solo12-fuzz-sweep.yaml").string();
+  const std::string path = testing_support::scratchPath("fuzz-sweep.yaml");
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   std::mt19937 rng(seed(7));
   int cases = 0, errors = 0, sweeps = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps")) {
@@ -199,7 +201,8 @@ TEST(Fuzz, MutatedSweepFilesGiveAClearErrorOrASweep) {
 TEST(Fuzz, MutatedUrdfsGiveAClearErrorOrAValidModel) {
   const std::string text = readFile(robot::solo12::defaultUrdfPath());
   ASSERT_FALSE(text.empty());
-  const std::string path = (std::filesystem::temp_directory_path() / "solo12-fuzz.urdf").string();
+  const std::string path = testing_support::scratchPath("fuzz.urdf");
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   std::mt19937 rng(seed(12));
   int cases = 0, errors = 0, models = 0;
   for (int i = 0; i < 1500; ++i, ++cases) {

@@ -2,6 +2,7 @@
 // merged table, the figures and the notebook (executed headless).
 #include "experiments/sweep.hpp"
 #include "experiments/walk.hpp"
+#include "support/scratch.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +28,7 @@ const std::string kBin = std::string(SOLO_BIN_DIR);
 
 /// An empty run folder for a test.
 std::string freshFolder(const std::string& name) {
-  const std::string out = (fs::temp_directory_path() / "solo12-tests" / name).string();
+  const std::string out = testing_support::scratchPath(name);
   fs::remove_all(out);
   return out;
 }

@@ -13,6 +13,7 @@
 
 #include "robot/robot.hpp"
 #include "sim/bullet_simulation.hpp"
+#include "support/scratch.hpp"
 
 using experiments::WalkConfig;
 using experiments::WalkSummary;
@@ -20,7 +21,7 @@ using experiments::WalkSummary;
 namespace {
 
 std::string runFolder(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / "solo12-tests" / name).string();
+  return testing_support::scratchPath(name);
 }
 
 WalkSummary walk(const WalkConfig& config, const std::string& name) {

@@ -50,13 +50,24 @@ class RandomLqModel final : public ActionModel {
   Eigen::VectorXd c_, q_;
 };
 
-TEST(Fddp, RandomLqProblemIsSolvedExactlyInOneIteration) {
-  const int N = 15, nx = 8, nu = 4;
+/// A random LQ problem of N nodes (the running models' addresses stay valid: reserved up front).
+struct RandomLq {
+  static constexpr int N = 15, nx = 8, nu = 4;
   std::vector<RandomLqModel> models;
-  for (int k = 0; k < N; ++k) models.emplace_back(nx, nu, 100 + k);
-  const RandomLqModel terminal(nx, nu, 7, true);
+  RandomLqModel terminal{nx, nu, 7, true};
   std::vector<const ActionModel*> running;
-  for (const auto& m : models) running.push_back(&m);
+  RandomLq() {
+    models.reserve(N);
+    for (int k = 0; k < N; ++k) models.emplace_back(nx, nu, 100 + k);
+    for (const auto& m : models) running.push_back(&m);
+  }
+};
+
+TEST(Fddp, RandomLqProblemIsSolvedExactlyInOneIteration) {
+  const RandomLq lq;
+  const int N = RandomLq::N, nx = RandomLq::nx, nu = RandomLq::nu;
+  const auto& running = lq.running;
+  const auto& terminal = lq.terminal;
   FddpSolver solver(N);
   const StateVector x0 = StateVector::Random(nx);
   solver.setProblem(x0, running, terminal);
@@ -71,6 +82,32 @@ TEST(Fddp, RandomLqProblemIsSolvedExactlyInOneIteration) {
   const auto kkt = testing_support::solveLqKkt(Eigen::VectorXd(x0), running, terminal, xbar, ubar);
   for (int k = 0; k <= N; ++k) EXPECT_TRUE(Eigen::VectorXd(solver.xs()[k]).isApprox(kkt.xs[k], 1e-8)) << k;
   for (int k = 0; k < N; ++k) EXPECT_TRUE(Eigen::VectorXd(solver.us()[k]).isApprox(kkt.us[k], 1e-8)) << k;
+}
+
+TEST(Fddp, OkOnlyForAPlanThatIsARolloutOfItsControls) {
+  // out of iterations with the gaps still open is no plan; with them closed it is (the MPC's usual case)
+  const RandomLq lq;
+  const int nx = RandomLq::nx, nu = RandomLq::nu;
+  FddpSolver solver(RandomLq::N);
+  solver.setProblem(StateVector::Random(nx), lq.running, lq.terminal);
+  for (auto& x : solver.xs()) x = StateVector::Random(nx);
+  for (auto& u : solver.us()) u = ControlVector::Random(nu);
+  DdpSettings none;
+  none.maxIterations = 0;
+  const DdpResult open = solver.solve(none);
+  EXPECT_EQ(open.status, DdpStatus::MaxIterations);
+  EXPECT_FALSE(open.feasible);
+  EXPECT_GT(open.gap, 1e-3);
+  EXPECT_FALSE(open.ok());
+  const DdpResult closed = solver.solve(DdpSettings{});  // one exact step closes every gap
+  EXPECT_TRUE(closed.feasible);
+  EXPECT_TRUE(closed.ok());
+  DdpResult failed;
+  for (DdpStatus st : {DdpStatus::LineSearchFailed, DdpStatus::RegularizationFailed, DdpStatus::NotFinite}) {
+    failed.status = st;
+    failed.feasible = true;
+    EXPECT_FALSE(failed.ok()) << toString(st);
+  }
 }
 
 // Builds the MPC problem of one update (the same code path as DdpMpc) for direct inspection.

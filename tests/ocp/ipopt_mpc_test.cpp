@@ -139,10 +139,11 @@ TEST(IpoptMpc, InfeasibleRequestsEndWithAClearStatus) {
     config.kinematicLimit = 0.1;  // the feet cannot be reached from the base height at all
     const CentroidalFormulation f(config, soloConstants(), Variant::Footsteps);
     IpoptSettings s;
+    s.constraints = "hard";
     s.deadline = s.coldDeadline = 0.5;
     IpoptMpc mpc(f, s);
     const MpcSolution& sol = mpc.update(standingInput({}), gait);
-    std::printf("kinematic limit 0.1 m: status '%s' after %d iterations, %.3f s\n", sol.status, sol.iterations, sol.solveSeconds);
+    std::printf("kinematic limit 0.1 m, hard: status '%s' after %d iterations\n", sol.status, sol.iterations);
     EXPECT_FALSE(sol.ok);
     EXPECT_STREQ(sol.status, "infeasible");
   }
@@ -165,6 +166,79 @@ TEST(IpoptMpc, InfeasibleRequestsEndWithAClearStatus) {
     }
     EXPECT_NEAR(sol.forces[0].z() + sol.forces[1].z() + sol.forces[2].z() + sol.forces[3].z(), 20.0, 0.05);
     EXPECT_NEAR(sol.states.back()[2] - sol.states.front()[2], -0.207, 0.02);
+  }
+}
+
+// The elastic mode (the default): the least-violating plan where the hard problem has none, the
+// hard-constrained plan where it has one.
+TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible) {
+  const GaitSchedule gait(GaitType::Trot);
+  OcpConfig config;
+  config.kinematicLimit = 0.1;  // unreachable: the hard form is infeasible (above)
+  const CentroidalFormulation f(config, soloConstants(), Variant::Footsteps);
+  IpoptSettings s;  // elastic, default deadlines: 5 iterations warm, 40 cold on the model clock
+  IpoptMpc mpc(f, s);
+  const MpcSolution& sol = mpc.update(standingInput({}), gait);
+  const double violation = kinematicViolation(f, sol);
+  std::printf("kinematic limit 0.1 m, elastic: status '%s' after %d iterations, violation %.4f m², friction %.2e N\n",
+              sol.status, sol.iterations, violation, frictionViolation(f, sol));
+  ASSERT_TRUE(sol.ok) << sol.status;
+  EXPECT_LE(sol.iterations, 40);          // within the cold budget (iterations, not time)
+  EXPECT_GT(violation, 1e-3);             // it is reported, not hidden
+  EXPECT_LE(frictionViolation(f, sol), 1e-6);  // the pyramid stays exact
+  // least violation: a 100× heavier slack weight barely changes it (the ℓ1 penalty is exact already)
+  IpoptSettings heavy = s;
+  heavy.elasticWeight *= 100.0;
+  IpoptMpc mpc2(f, heavy);
+  const MpcSolution& sol2 = mpc2.update(standingInput({}), gait);
+  ASSERT_TRUE(sol2.ok) << sol2.status;
+  EXPECT_NEAR(kinematicViolation(f, sol2), violation, 0.01 * violation);
+  // the next (warm) updates end within their 5-iteration budget, never "infeasible"; each continues from
+  // the last. (Unbounded, they converge to the same least violation in 35–89 iterations: a warm start
+  // helps little on this degenerate problem, so they stop at the deadline and the DDP plan stands in.)
+  GaitSchedule g = gait;
+  for (int k = 0; k < 10; ++k) {
+    g.roll();
+    const MpcSolution& w = mpc.update(standingInput({}), g);
+    std::printf("  warm %d: %s, %d iterations, violation %.4f m²\n", k, w.status, w.iterations, kinematicViolation(f, w));
+    EXPECT_LE(w.iterations, 5) << k;
+    EXPECT_TRUE(w.ok || std::string(w.status) == "deadline") << k << ": " << w.status;
+  }
+}
+
+TEST(IpoptMpc, ElasticModeEqualsTheHardPlanWhereThatIsFeasible) {
+  // 1 m/s sideways (nonlinear): the friction cone binds; the kinematic rows are near but feasible
+  for (auto [variant, vy] : {std::pair{Variant::Nonlinear, 1.0}, std::pair{Variant::Footsteps, 2.0}}) {
+    const CentroidalFormulation f(OcpConfig{}, soloConstants(), variant);
+    IpoptSettings hard = precise(), elastic = precise();
+    hard.constraints = "hard";
+    // (no bound relaxation: Ipopt's 1e-8 relaxation of s ≥ 0 and of the rows would differ between the two)
+    hard.options["bound_relax_factor"] = elastic.options["bound_relax_factor"] = "0";
+    IpoptMpc a(f, hard), b(f, elastic);
+    const GaitSchedule gait(GaitType::Trot);
+    const MpcSolution sa = a.update(standingInput({0.0, vy, 0.0}), gait);
+    const MpcSolution sb = b.update(standingInput({0.0, vy, 0.0}), gait);
+    ASSERT_TRUE(sa.ok && sb.ok) << sa.status << " " << sb.status;
+    double dx = 0.0, df = 0.0, dr = 0.0;
+    for (std::size_t k = 0; k < sa.states.size(); ++k) {
+      dx = std::max(dx, (sa.states[k] - sb.states[k]).cwiseAbs().maxCoeff());
+      for (int i = 0; i < kFeet; ++i) dr = std::max(dr, (sa.footholds[k][i] - sb.footholds[k][i]).cwiseAbs().maxCoeff());
+    }
+    for (std::size_t k = 0; k < sa.forceTrajectory.size(); ++k) {
+      for (int i = 0; i < kFeet; ++i) df = std::max(df, (sa.forceTrajectory[k][i] - sb.forceTrajectory[k][i]).cwiseAbs().maxCoeff());
+    }
+    std::printf("%s %.0f m/s sideways: elastic vs hard, max |Δx| %.1e, |Δf| %.1e N, |Δr| %.1e m, costs %.10f / %.10f, "
+                "kinematic violation %.1e / %.1e\n",
+                variantName(variant).c_str(), vy, dx, df, dr, sa.cost, sb.cost, kinematicViolation(f, sa), kinematicViolation(f, sb));
+    // The same optimum: the costs agree to 1e-7 relative and neither plan violates a kinematic row. The
+    // plans themselves agree to 1e-4 m and 1e-2 N only: the optimum is flat in the forces (ℓ_f weighs
+    // 5e-5 N⁻²), so at tol 1e-10 two exact solutions can differ by sqrt(Δcost / 5e-5) in force.
+    EXPECT_NEAR(sa.cost, sb.cost, 1e-7 * sa.cost);
+    EXPECT_LE(kinematicViolation(f, sb), 1e-9);
+    EXPECT_LE(frictionViolation(f, sb), 1e-6);
+    EXPECT_LT(dx, 1e-4);
+    EXPECT_LT(df, 1e-2);
+    EXPECT_LT(dr, 1e-6);
   }
 }
 

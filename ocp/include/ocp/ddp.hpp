@@ -87,7 +87,10 @@ struct DdpResult {
   double cost = 0.0;
   double stop = 0.0;    ///< Σ‖Q_u‖² at the last backward pass
   double gap = 0.0;     ///< max |gap| of the returned trajectory
-  bool ok() const { return status == DdpStatus::Converged || status == DdpStatus::MaxIterations; }
+  bool feasible = false;  ///< gap ≤ gap_tolerance: the trajectory is a rollout of its controls
+  /// A plan to use: converged, or out of iterations on a feasible trajectory (the MPC's usual 10-iteration
+  /// update). Not one with open gaps, nor a failed line search, regularisation or a non-finite value.
+  bool ok() const { return status == DdpStatus::Converged || (status == DdpStatus::MaxIterations && feasible); }
 };
 
 /// FDDP over up to `capacity` running nodes. The guess (xs, us) may be infeasible (xs[0] ≠ x0, or

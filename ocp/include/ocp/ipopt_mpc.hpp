@@ -27,7 +27,19 @@ struct IpoptSettings {
   /// Declared compute time of an update: the footstep MPC's measured cost in the closed loop on the reference machine
   /// (MUMPS's analysis and the function evaluations, then each iteration).
   SolveTimeModel timeModel{2.5e-3, 2.4e-3};
+  /// "elastic" (the MPC default): every kinematic row ‖sh − r‖² ≤ d_lim² gets a slack s ≥ 0 with
+  /// elastic_weight × s in the objective, so that a limit the data make unreachable (a foot in stance
+  /// too far from where the base can be) gives the least-violating plan instead of "infeasible", and the
+  /// hard-constrained plan whenever one exists (elastic_weight is above the rows' multipliers). The
+  /// friction pyramid stays exact (variable bounds), and the f_z bounds need no slack: with the CoM free to
+  /// fall they never make the problem infeasible. "hard": no slack, for studies.
+  std::string constraints = "elastic";
+  double elasticWeight = 1e4;  ///< ρ, objective units per m² of kinematic violation
   bool warmStart = true;    ///< start from the previous solution shifted, primal and dual
+  /// A solve stopped by its deadline whose last iterate violates no constraint by more than this (Ipopt's
+  /// inf_pr: dynamics, friction, kinematics) is a plan: feasible, if not yet optimal (status
+  /// "feasible-at-deadline"); 0: never. Either way the stopped iterate seeds the next warm start.
+  double feasibleAtDeadline = 1e-6;
   std::map<std::string, std::string> options = {
       {"tol", "1e-6"}, {"max_iter", "100"}, {"mu_strategy", "monotone"}, {"hessian_approximation", "exact"},
       {"linear_solver", "mumps"}, {"print_level", "0"}, {"sb", "yes"}, {"mumps_mem_percent", "10"},
@@ -44,20 +56,29 @@ struct IpoptSettings {
     v("deadline", deadline);
     v("cold_deadline", coldDeadline);
     v("time_model", timeModel);
+    v("constraints", constraints);
+    v("elastic_weight", elasticWeight);
     v("warm_start", warmStart);
+    v("feasible_at_deadline", feasibleAtDeadline);
     v("options", options);
     v("warm_options", warmOptions);
   }
   void validate() const {
     robot::config::require(deadline >= 0.0 && deadline <= 3600.0, "deadline", deadline, "in [0, 3600] s");
     robot::config::require(coldDeadline >= 0.0 && coldDeadline <= 3600.0, "cold_deadline", coldDeadline, "in [0, 3600] s");
+    robot::config::require(constraints == "elastic" || constraints == "hard", "constraints", constraints,
+                           "'elastic' or 'hard'");
+    robot::config::require(elasticWeight > 0.0 && elasticWeight <= 1e12, "elastic_weight", elasticWeight, "in (0, 1e12]");
+    robot::config::require(feasibleAtDeadline >= 0.0 && feasibleAtDeadline <= 1.0, "feasible_at_deadline",
+                           feasibleAtDeadline, "in [0, 1]");
   }
 };
 
 /// The transcription (direct multiple shooting): variables x_1..x_N (x_0 is the fixed estimate), the
 /// forces of stance feet only, and in the footstep variant one foothold (x, y) per touchdown in the
 /// horizon; constraints x_{k+1} = f(x_k, f_k) (eq. 16), the friction pyramid |f_x|, |f_y| ≤ μ f_z with
-/// f_min ≤ f_z ≤ f_max (variable bounds), and ‖sh − r‖² ≤ d_lim² for stance feet at nodes 1..N; the
+/// f_min ≤ f_z ≤ f_max (variable bounds), and ‖sh − r‖² ≤ d_lim² for stance feet at nodes 1..N (elastic:
+/// ≤ d_lim² + s, s ≥ 0, ρ s in the objective); the
 /// objective keeps ℓ_x, ℓ_f and ℓ_r. Exact Jacobian and Hessian of the Lagrangian from the formulation,
 /// sparsity probed from it once per contact sequence.
 ///
