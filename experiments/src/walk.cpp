@@ -159,7 +159,7 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                "  \"solve_s\": {\"median\": %.6f, \"p99\": %.6f, \"max\": %.6f},\n"
                "  \"solve_model_s\": {\"median\": %.6f, \"p99\": %.6f},\n"
                "  \"plan_deviation_m\": %.4f,\n  \"plan_deviation_end_m\": %.4f,\n  \"wall_s\": %.3f,\n  \"real_time_factor\": %.3f,\n"
-               "  \"mpc_updates\": %d,\n  \"fallbacks\": {\"primary_failures\": %d, \"late\": %d, \"injected\": %d, "
+               "  \"mpc_updates\": %d,\n  \"fallbacks\": {\"primary_failures\": %d, \"late\": %d, \"injected\": %d, \"injected_backup\": %d, "
                "\"ddp\": %d, \"shifted\": %d, \"exhausted\": %d, \"skipped\": %d},\n  \"qp_failures\": %d\n}\n",
                q(s.mpc).c_str(), q(command).c_str(), error.empty() ? "null" : q(error).c_str(), q(s.commanded).c_str(),
                tracking.c_str(), s.fell ? "true" : "false",
@@ -167,7 +167,7 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll, s.oscillationPitch, s.minHeight,
                s.peakTorque, s.torqueP99, s.peakFeedForward, s.slipPerStep, s.frictionViolation, s.plannedFrictionViolation,
                s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.solveModelMedian, s.solveModelP99, s.planDeviation, s.planDeviationEnd, s.wallSeconds, s.realTimeFactor,
-               st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.ddpFallbacks, st.shiftedFallbacks,
+               st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.injectedBackupFaults, st.ddpFallbacks, st.shiftedFallbacks,
                st.planExhausted, st.skippedUpdates, st.qpFailures);
 }
 
@@ -384,12 +384,12 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   {
     File mpc(outDir + "/mpc.csv");
     std::fprintf(mpc.get(), "t,available_t,source,primary_status,primary_ok,late,injected,iterations,primary_model_s,"
-                            "backup_model_s,primary_wall_s,backup_wall_s,friction_violation_N,kinematic_violation_m2\n");
+                            "backup_model_s,primary_wall_s,backup_wall_s,backup_injected,friction_violation_N,kinematic_violation_m2\n");
     for (const wbc::MpcRecord& m : controller.mpcLog()) {
-      std::fprintf(mpc.get(), "%.3f,%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.6f,%.4g,%.4g\n", m.time, m.available,
+      std::fprintf(mpc.get(), "%.3f,%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%.4g,%.4g\n", m.time, m.available,
                    wbc::toString(m.source), m.primaryStatus, m.primaryOk, m.primaryLate, m.injected, m.iterations,
-                   m.primaryModelSeconds, m.backupModelSeconds, m.primarySeconds, m.backupSeconds, m.frictionViolation,
-                   m.kinematicViolation);
+                   m.primaryModelSeconds, m.backupModelSeconds, m.primarySeconds, m.backupSeconds, m.backupInjected,
+                   m.frictionViolation, m.kinematicViolation);
       if (!m.injected) solve.push_back(m.primarySeconds), solveModel.push_back(m.primaryModelSeconds);
       if (m.source == wbc::PlanSource::Primary) {  // the primary solver's own plans (a fallback plan is the DDP's)
         s.plannedFrictionViolation = std::max(s.plannedFrictionViolation, m.frictionViolation);

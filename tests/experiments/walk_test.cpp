@@ -133,6 +133,29 @@ TEST(ClosedLoop, WithNoFallbackAndEveryPlanLostTheRobotGoesToDamping) {
   EXPECT_NE(s.dampingReason.find("no valid MPC plan"), std::string::npos) << s.dampingReason;
 }
 
+TEST(ClosedLoop, EveryLinkOfTheFallbackChainIsReachedByInjection) {
+  // primary and backup failing half the time: some updates planned by DDP, some by the shifted plan
+  WalkConfig config;
+  config.scenario = "stand";
+  config.duration = 2.0;
+  config.controller.solver = "ipopt";
+  config.controller.faults.fraction = 1.0;
+  config.controller.faults.backupFraction = 0.5;
+  const WalkSummary s = walk(config, "faults-backup");
+  EXPECT_FALSE(s.fell) << s.dampingReason;
+  EXPECT_EQ(s.stats.primaryFailures, s.stats.mpcUpdates);
+  EXPECT_GT(s.stats.ddpFallbacks, 10);
+  EXPECT_GT(s.stats.shiftedFallbacks, 10);
+  EXPECT_EQ(s.stats.ddpFallbacks + s.stats.shiftedFallbacks, s.stats.primaryFailures);
+  EXPECT_EQ(s.stats.injectedBackupFaults, s.stats.shiftedFallbacks);
+  // both failing from t = 1 s: the last plan is shifted for its 24 nodes, then damping
+  config.controller.faults = {1.0, "fail", 1, 1.0, 1.0};
+  const WalkSummary lost = walk(config, "faults-exhausted");
+  EXPECT_TRUE(lost.fell);
+  EXPECT_EQ(lost.stats.shiftedFallbacks, 24);
+  EXPECT_NE(lost.dampingReason.find("no valid MPC plan for 0.48"), std::string::npos) << lost.dampingReason;
+}
+
 TEST(ClosedLoop, TheMpcInItsOwnThreadWalks) {
   WalkConfig config;
   config.timeScale = 0.6;

@@ -32,3 +32,5 @@ faults:                  # fault injection into the primary MPC solves
   fraction: 0.0          # of the solves
   mode: fail             # fail (not solved) | late (solved, taken to last 1.25 × mpc_budget)
   seed: 1
+  backup_fraction: 0.0   # of the DDP backup's solves (its own generator): reaches the shifted plan and damping
+  start: 0.0             # s of controller time before which nothing is injected

@@ -94,7 +94,8 @@ struct Controller::Impl {
               SwingTrajectory(c.swingApex, c.swingFreeze), SwingTrajectory(c.swingApex, c.swingFreeze)},
         qInit(robot::solo12::qInit()),
         standingTau(robot::solo12::standingTorques(m, robot::solo12::qInit())),
-        rng(static_cast<unsigned>(c.faults.seed)) {
+        rng(static_cast<unsigned>(c.faults.seed)),
+        backupRng(static_cast<unsigned>(c.faults.seed) + 1000003u) {
     const ocp::SolveClock clock = ocp::parseSolveClock(c.timing);
     dtControl = c.estimator.dt;
     ticksPerNode = static_cast<int>(std::lround(c.ocp.dt / dtControl));
@@ -124,7 +125,8 @@ struct Controller::Impl {
   /// The fallback chain on one request: primary; if it fails or is late, the DDP backup (solved on every
   /// update, so it stays warm); the caller shifts the previous plan when both fail (source None).
   void solveChain(const ocp::MpcInput& in, const ocp::GaitSchedule& g, ocp::MpcSolution& out, MpcRecord& rec) {
-    rec.injected = config.faults.fraction > 0.0 && uniform(rng) < config.faults.fraction;
+    const bool faultsOn = rec.time >= config.faults.start;
+    rec.injected = faultsOn && config.faults.fraction > 0.0 && uniform(rng) < config.faults.fraction;
     const bool injectFailure = rec.injected && config.faults.mode == "fail";
     const auto t0 = Clock::now();
     const ocp::MpcSolution* s = nullptr;
@@ -153,7 +155,8 @@ struct Controller::Impl {
       const ocp::MpcSolution& b = backup->update(in, g);
       rec.backupSeconds = seconds(t1, Clock::now());
       rec.backupModelSeconds = b.modelSeconds;
-      if (!rec.primaryOk && b.ok) {
+      rec.backupInjected = faultsOn && config.faults.backupFraction > 0.0 && uniform(backupRng) < config.faults.backupFraction;
+      if (!rec.primaryOk && b.ok && !rec.backupInjected) {
         out = b;
         rec.source = PlanSource::Ddp;
       }
@@ -196,7 +199,7 @@ struct Controller::Impl {
   std::array<int, 4> feet;
   std::array<SwingTrajectory, 4> swing;
   JointVector qInit, standingTau;
-  std::mt19937 rng;
+  std::mt19937 rng, backupRng;  // fault injection: primary, backup
   std::uniform_real_distribution<double> uniform{0.0, 1.0};
   std::unique_ptr<ocp::CentroidalMpc> primary, backup;
 
@@ -433,6 +436,7 @@ void Controller::account(const MpcRecord& rec) {
   if (!rec.primaryOk) ++stats_.primaryFailures;
   if (rec.primaryLate) ++stats_.lateSolves;
   if (rec.injected) ++stats_.injectedFaults;
+  if (rec.backupInjected) ++stats_.injectedBackupFaults;
   if (rec.source == PlanSource::Ddp) ++stats_.ddpFallbacks;
   MpcRecord logged = rec;
   if (rec.source == PlanSource::None && impl_->planNode >= 0) {

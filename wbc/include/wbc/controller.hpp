@@ -44,20 +44,29 @@ struct SafetyConfig {
 /// Makes a fraction of the primary MPC solves fail ("fail": not solved, status "injected failure") or
 /// run late ("late": solved, then taken to last 1.25 × the budget: held that long on the wall clock),
 /// drawn from a seeded generator.
+/// `backup_fraction` of the DDP backup's solves fail likewise (its own generator), so that every link of
+/// the chain can be reached: primary → DDP → the previous plan shifted → damping when that is exhausted.
+/// Nothing is injected before `start` (controller time, s).
 struct FaultConfig {
   double fraction = 0.0;
   std::string mode = "fail";
   int seed = 1;
+  double backupFraction = 0.0;
+  double start = 0.0;
 
   template <class V>
   void fields(V& v) {
     v("fraction", fraction);
     v("mode", mode);
     v("seed", seed);
+    v("backup_fraction", backupFraction);
+    v("start", start);
   }
   void validate() const {
     robot::config::require(fraction >= 0.0 && fraction <= 1.0, "fraction", fraction, "in [0, 1]");
     robot::config::require(mode == "fail" || mode == "late", "mode", mode, "'fail' or 'late'");
+    robot::config::require(backupFraction >= 0.0 && backupFraction <= 1.0, "backup_fraction", backupFraction, "in [0, 1]");
+    robot::config::require(start >= 0.0 && start <= 3600.0, "start", start, "in [0, 3600] s");
   }
 };
 
@@ -123,7 +132,7 @@ struct MpcRecord {
   double time = 0.0;           ///< controller time of the request (s)
   PlanSource source = PlanSource::None;
   const char* primaryStatus = "";
-  bool primaryOk = false, primaryLate = false, injected = false;
+  bool primaryOk = false, primaryLate = false, injected = false, backupInjected = false;
   int iterations = 0;          ///< of the plan used (0 for shifted)
   double primarySeconds = 0.0, backupSeconds = 0.0;  ///< wall time (logs only)
   double primaryModelSeconds = 0.0, backupModelSeconds = 0.0;  ///< declared compute time (time_model)
@@ -149,7 +158,7 @@ struct TickRecord {
 
 /// Counters over a run.
 struct ControllerStats {
-  int mpcUpdates = 0, primaryFailures = 0, lateSolves = 0, injectedFaults = 0;
+  int mpcUpdates = 0, primaryFailures = 0, lateSolves = 0, injectedFaults = 0, injectedBackupFaults = 0;
   int ddpFallbacks = 0, shiftedFallbacks = 0, planExhausted = 0, skippedUpdates = 0;  ///< skipped: worker busy
   int qpFailures = 0;
   std::string dampingReason;  ///< why the damping mode was entered ("" if never)
