@@ -20,13 +20,6 @@
 
 namespace {
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// The fixed seed of the suite, or SOLO_FUZZ_SEED to explore others.
 unsigned seed(unsigned fixed) {
   const char* env = std::getenv("SOLO_FUZZ_SEED");
@@ -148,7 +141,7 @@ TEST(Fuzz, MutatedConfigsGiveAClearErrorOrAValidRun) {
   std::mt19937 rng(seed(20261216));
   int cases = 0, errors = 0, runs = 0;
   for (const auto& [path, section] : files) {
-    const std::string text = readFile(path);
+    const std::string text = testing_support::readText(path);
     ASSERT_FALSE(text.empty()) << path;
     for (int i = 0; i < 400; ++i, ++cases) {
       std::string what;
@@ -178,7 +171,7 @@ TEST(Fuzz, MutatedSweepFilesGiveAClearErrorOrASweep) {
   std::mt19937 rng(seed(7));
   int cases = 0, errors = 0, sweeps = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(SOLO_EXPERIMENTS_CONFIGS_DIR) + "/sweeps")) {
-    const std::string text = readFile(entry.path().string());
+    const std::string text = testing_support::readText(entry.path().string());
     for (int i = 0; i < 150; ++i, ++cases) {
       std::string what;
       {
@@ -199,7 +192,7 @@ TEST(Fuzz, MutatedSweepFilesGiveAClearErrorOrASweep) {
 }
 
 TEST(Fuzz, MutatedUrdfsGiveAClearErrorOrAValidModel) {
-  const std::string text = readFile(robot::solo12::defaultUrdfPath());
+  const std::string text = testing_support::readText(robot::solo12::defaultUrdfPath());
   ASSERT_FALSE(text.empty());
   const std::string path = testing_support::scratchPath("fuzz.urdf");
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());

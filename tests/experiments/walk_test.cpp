@@ -290,13 +290,6 @@ TEST_F(Safety, AControlPeriodMismatchIsAnError) {
 
 namespace {
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::vector<std::vector<std::string>> readCsv(const std::string& path) {
   std::vector<std::vector<std::string>> rows;
   std::ifstream in(path);
@@ -310,6 +303,8 @@ std::vector<std::vector<std::string>> readCsv(const std::string& path) {
   }
   return rows;
 }
+
+using testing_support::readText;
 
 WalkConfig custom(std::vector<ocp::VelocityProfile::Knot> knots) {
   WalkConfig config;
