@@ -34,11 +34,11 @@ void WalkConfig::validate() const {
   }
   require(timeScale > 0.0 && timeScale <= 100.0, "time_scale", timeScale, "in (0, 100]");
   require(duration >= 0.0 && duration <= 3600.0, "duration", duration, "in [0, 3600] s");
-  require(profile().duration() <= 3600.0, "time_scale", timeScale, "such that the scenario lasts at most 3600 s");
+  const ocp::VelocityProfile reference = profile();
+  require(reference.duration() <= 3600.0, "time_scale", timeScale, "such that the scenario lasts at most 3600 s");
   controller.validate();
   sim.validate();
   if (controller.gait == "static") {
-    const ocp::VelocityProfile reference = profile();
     for (const auto& k : reference.knots()) {
       require(k.vx == 0.0 && k.vy == 0.0 && k.wz == 0.0, "controller.gait", controller.gait,
               "trot or walk for a moving reference ('static' keeps every foot down: standing only)");
@@ -225,8 +225,9 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
     const ocp::VelocityProfile commanded = config.profile();  // offline: the planned scenario's
     for (int c = 0; c < 3; ++c) s.tracking[c] = holdPhase(commanded, c, duration);
     s.commanded = describeCommand(s.tracking);
-    int lead = 0;
-    while (lead < 2 && !s.tracking[lead].commanded && (s.tracking[1].commanded || s.tracking[2].commanded)) ++lead;
+    int lead = 0;  // the first commanded component (v_x when none is: standing, the whole walk)
+    while (lead < 2 && !s.tracking[lead].commanded) ++lead;
+    if (!s.tracking[lead].commanded) lead = 0;
     s.holdStart = s.tracking[lead].holdStart, s.holdEnd = s.tracking[lead].holdEnd;
   }
 

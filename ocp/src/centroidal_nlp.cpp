@@ -46,10 +46,11 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
       for (int j = 0; j < nd.nl(); ++j) nonNegative_.push_back(n_ + j);
       n_ += nd.nl();
     }
-    if (elastic && k >= 1) {  // beside the node's own variables: the KKT matrix stays banded
+    if (elastic_ && k >= 1) {  // beside the node's own variables: the KKT matrix stays banded
       nd.slack = n_;
-      for (int j = 0; j < stanceCount(c); ++j) nonNegative_.push_back(n_ + j);
-      n_ += stanceCount(c);
+      nd.slacks = stanceCount(c);
+      for (int j = 0; j < nd.slacks; ++j) nonNegative_.push_back(n_ + j);
+      n_ += nd.slacks;
     }
     nd.localToGlobal.assign(nxa + nd.nl(), -1);
     for (int j = 0; j < 12; ++j) nd.localToGlobal[j] = nd.x >= 0 ? nd.x + j : -1;
@@ -173,7 +174,7 @@ void CentroidalNlp::probeSparsity() {
         }
         ++j;
       }
-      if (nd.slack >= 0) nd.jacSlack = nnzJac_, nnzJac_ += stanceCount(nd.spec.contacts);  // −s
+      if (nd.slacks > 0) nd.jacSlack = nnzJac_, nnzJac_ += nd.slacks;  // −s
     }
     nodeHessian(nd, xa, u, 1.0, lam.data(), H);
     for (int a = 0; a < nloc; ++a) {
@@ -212,7 +213,7 @@ void CentroidalNlp::coldStart(const Horizon& h) {
       x[nd.u + j] = weight / nc / kRays;
       zL[nd.u + j] = 1e-3;
     }
-    for (int j = 0; nd.slack >= 0 && j < nc; ++j) x[nd.slack + j] = 0.0, zL[nd.slack + j] = 1e-3;
+    for (int j = 0; j < nd.slacks; ++j) x[nd.slack + j] = 0.0, zL[nd.slack + j] = 1e-3;
   }
 }
 
@@ -230,7 +231,7 @@ double CentroidalNlp::costAt(const double* z) const {
 
 void CentroidalNlp::zeroSlacks() {
   for (const Node& nd : nodes_) {
-    for (int j = 0; nd.slack >= 0 && j < stanceCount(nd.spec.contacts); ++j) x[nd.slack + j] = 0.0;
+    for (int j = 0; j < nd.slacks; ++j) x[nd.slack + j] = 0.0;
   }
 }
 
@@ -320,7 +321,7 @@ bool CentroidalNlp::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number*
 bool CentroidalNlp::eval_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number& obj) {
   obj = costAt(z);
   for (const Node& nd : nodes_) {
-    for (int j = 0; nd.slack >= 0 && j < stanceCount(nd.spec.contacts); ++j) obj += elasticWeight * z[nd.slack + j];
+    for (int j = 0; j < nd.slacks; ++j) obj += elasticWeight_ * z[nd.slack + j];
   }
   return std::isfinite(obj);
 }
@@ -338,7 +339,7 @@ bool CentroidalNlp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipop
     for (int c = 0; c < nxa; ++c) {
       if (nd.localToGlobal[c] >= 0) grad[nd.localToGlobal[c]] += gx[c];
     }
-    for (int j = 0; nd.slack >= 0 && j < stanceCount(nd.spec.contacts); ++j) grad[nd.slack + j] = elasticWeight;
+    for (int j = 0; j < nd.slacks; ++j) grad[nd.slack + j] = elasticWeight_;
     if (nd.terminal) continue;
     gu.setZero(nd.nu());
     f_.forceCost(nd.spec, u, &gu, nullptr);
@@ -365,7 +366,7 @@ bool CentroidalNlp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::In
     if (nd.kin >= 0) {
       for (int i = 0, j = 0; i < kFeet; ++i) {
         if (!nd.spec.contacts[i]) continue;
-        g[nd.kin + j] = f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr) - (nd.slack >= 0 ? z[nd.slack + j] : 0.0);
+        g[nd.kin + j] = f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr) - (nd.slacks > 0 ? z[nd.slack + j] : 0.0);
         ++j;
       }
     }
@@ -386,9 +387,7 @@ bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt
       for (const Entry& en : nd.jacDynamics) iRow[en.index] = nd.dyn + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
       for (const Entry& en : nd.jacFriction) iRow[en.index] = nd.fric + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
       for (const Entry& en : nd.jacKinematic) iRow[en.index] = nd.kin + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
-      for (int j = 0; nd.jacSlack >= 0 && j < stanceCount(nd.spec.contacts); ++j) {
-        iRow[nd.jacSlack + j] = nd.kin + j, jCol[nd.jacSlack + j] = nd.slack + j;
-      }
+      for (int j = 0; j < nd.slacks; ++j) iRow[nd.jacSlack + j] = nd.kin + j, jCol[nd.jacSlack + j] = nd.slack + j;
     }
     return true;
   }
@@ -421,7 +420,7 @@ bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt
           if (en.localRow == row) values[en.index] = g[en.localCol];
         }
       }
-      if (nd.jacSlack >= 0) std::fill(values + nd.jacSlack, values + nd.jacSlack + row + 1, -1.0);
+      if (nd.slacks > 0) std::fill(values + nd.jacSlack, values + nd.jacSlack + nd.slacks, -1.0);
     }
   }
   return true;

@@ -6,7 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "ocp/mpc.hpp"
+#include "ocp/ipopt_mpc.hpp"
 
 namespace ocp {
 
@@ -16,13 +16,11 @@ inline constexpr int kRays = 4;
 
 class CentroidalNlp final : public Ipopt::TNLP {
  public:
-  explicit CentroidalNlp(const CentroidalFormulation& f) : f_(f) {}
-
-  /// Elastic (exact-penalty) mode, set before setup(): every kinematic row gets a slack s ≥ 0,
-  /// ‖sh − r‖² − d_lim² ≤ s, with ρ s added to the objective (ρ = elasticWeight, per m²). With ρ above the
-  /// rows' multipliers the plan is the hard-constrained one whenever that exists, else the least-violating.
-  bool elastic = false;
-  double elasticWeight = 1e4;
+  /// `settings.constraints == "elastic"`: every kinematic row gets a slack s ≥ 0, ‖sh − r‖² − d_lim² ≤ s,
+  /// with ρ s added to the objective (ρ = settings.elasticWeight, per m²). With ρ above the rows'
+  /// multipliers the plan is the hard-constrained one whenever that exists, else the least-violating.
+  CentroidalNlp(const CentroidalFormulation& f, const IpoptSettings& settings)
+      : f_(f), elastic_(settings.constraints == "elastic"), elasticWeight_(settings.elasticWeight) {}
 
   /// Lays out the variables and constraints of this horizon and probes their sparsity. `feet`: where
   /// the feet in stance at node 0 stand (their footholds are fixed).
@@ -103,7 +101,7 @@ class CentroidalNlp final : public Ipopt::TNLP {
     std::array<int, kFeet> rVar{-1, -1, -1, -1};  // foothold pair in force at this node (stance feet)
     FootVectors rFixed = zeroFeet();    // footholds that are not variables
     int dyn = -1, fric = -1, kin = -1;
-    int slack = -1, jacSlack = -1;      // elastic: first slack variable, its first Jacobian entry
+    int slack = -1, slacks = 0, jacSlack = -1;  // elastic: first slack variable, their number, first Jacobian entry
     int identity = -1;                  // first Jacobian entry of the identity on x_{k+1}
     std::vector<int> localToGlobal;     // local [x_aug (nx), u (nu)] → variable (−1: fixed)
     std::vector<Entry> jacDynamics, jacFriction, jacKinematic, hessian;
@@ -121,6 +119,8 @@ class CentroidalNlp final : public Ipopt::TNLP {
   Eigen::Matrix<double, 3, kRays> rays_;  // G
 
   const CentroidalFormulation& f_;
+  const bool elastic_;
+  const double elasticWeight_;
   Vector12 x0_ = Vector12::Zero();
   std::vector<Node> nodes_;
   int n_ = 0, m_ = 0, nnzJac_ = 0, nnzHess_ = 0;

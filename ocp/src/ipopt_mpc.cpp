@@ -47,9 +47,7 @@ struct IpoptMpc::Impl {
     app->Options()->GetIntegerValue("max_iter", maxIter, "");  // (accepted by Ipopt above)
     for (const auto& [name, value] : settings.warmOptions) setOption(*app->Options(), name, value);  // checked
     setOption(*app->Options(), "warm_start_init_point", "no");
-    nlp = new CentroidalNlp(formulation);
-    nlp->elastic = settings.constraints == "elastic";
-    nlp->elasticWeight = settings.elasticWeight;
+    nlp = new CentroidalNlp(formulation, settings);
     prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.w.resize(N + 1), prev.zW.resize(N + 1), prev.r.resize(N + 1);
     prev.lamFz.resize(N + 1), prev.lamKin.resize(N + 1), prev.slack.resize(N + 1), prev.zSlack.resize(N + 1);
     prev.contacts.resize(N + 1), prev.touchdown.resize(N + 1);

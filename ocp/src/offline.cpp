@@ -30,9 +30,7 @@ OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProf
   }
   planFootholds(c, f.robot(), gait, h.xref, feet, Vector3::Zero(), {}, height, h.footholds, true);
   completeHorizon(f, gait, h);
-  Ipopt::SmartPtr<CentroidalNlp> nlp = new CentroidalNlp(f);
-  nlp->elastic = settings.constraints == "elastic";
-  nlp->elasticWeight = settings.elasticWeight;
+  Ipopt::SmartPtr<CentroidalNlp> nlp = new CentroidalNlp(f, settings);
   nlp->setup(h.xref[0], h, feet);
   nlp->coldStart(h);
   OfflineTrajectory t;

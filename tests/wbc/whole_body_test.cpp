@@ -42,6 +42,16 @@ WalkingState walkingState(const robot::Model& model, unsigned seed, const Contac
   return s;
 }
 
+/// The right-hand side of eq. 9, C_u + M_ua q̈_a, at the state and the WBC's q̈; leaves the kinematics of
+/// s.q in `data`.
+Eigen::Matrix<double, 6, 1> equationNineRhs(const robot::Model& model, robot::Data& data, const WalkingState& s,
+                                            const WbcOutput& out) {
+  const Eigen::MatrixXd M = robot::crba(model, data, s.q);
+  const Eigen::VectorXd C = robot::nonLinearEffects(model, data, s.q, s.v) - robot::gravityTerm(model, data, s.q);
+  robot::forwardKinematics(model, data, s.q);
+  return C.head<6>() + M.topRightCorner<6, 12>() * out.ddq.tail<12>();
+}
+
 }  // namespace
 
 class WholeBodyTest : public SoloTest {};
@@ -132,9 +142,7 @@ TEST_F(WholeBodyTest, CompensationSolvesEquationNineAndCanBeSwitchedOff) {
   WholeBodyController on(model(), WbcConfig{});
   const WbcOutput out = on.update(s.q, s.v, s.in);
   robot::Data data(model());
-  const Eigen::MatrixXd M = robot::crba(model(), data, s.q);
-  const Eigen::VectorXd C = robot::nonLinearEffects(model(), data, s.q, s.v) - robot::gravityTerm(model(), data, s.q);
-  robot::forwardKinematics(model(), data, s.q);
+  const Eigen::Matrix<double, 6, 1> rhs = equationNineRhs(model(), data, s, out);
   robot::Matrix6X J(6, 18);
   Eigen::Matrix<double, 6, 1> lhs = Eigen::Matrix<double, 6, 1>::Zero();
   const auto feet = robot::solo12::footFrameIds(model());
@@ -142,7 +150,6 @@ TEST_F(WholeBodyTest, CompensationSolvesEquationNineAndCanBeSwitchedOff) {
     robot::frameJacobian(model(), data, feet[i], ReferenceFrame::LOCAL_WORLD_ALIGNED, J);
     lhs += J.topLeftCorner<3, 6>().transpose() * out.compensation[i];
   }
-  const Eigen::Matrix<double, 6, 1> rhs = C.head<6>() + M.topRightCorner<6, 12>() * out.ddq.tail<12>();
   EXPECT_GT(rhs.norm(), 0.01);
   EXPECT_LT((lhs - rhs).norm(), 1e-6 * rhs.norm());
   WbcConfig config;
@@ -162,9 +169,7 @@ TEST_F(WholeBodyTest, CompensationIsTheLeastSquaresSolutionWithTheTrotsTwoStance
     WholeBodyController wbc(model(), WbcConfig{});
     const WbcOutput out = wbc.update(s.q, s.v, s.in);
     robot::Data data(model());
-    const Eigen::MatrixXd M = robot::crba(model(), data, s.q);
-    const Eigen::VectorXd C = robot::nonLinearEffects(model(), data, s.q, s.v) - robot::gravityTerm(model(), data, s.q);
-    robot::forwardKinematics(model(), data, s.q);
+    const Eigen::Matrix<double, 6, 1> rhs = equationNineRhs(model(), data, s, out);
     robot::Matrix6X J(6, 18);
     Eigen::Matrix<double, 6, 6> Jcu;  // J_c,u of the two stance feet (rows: foot, axis)
     Eigen::Matrix<double, 6, 1> fcomp;
@@ -179,7 +184,6 @@ TEST_F(WholeBodyTest, CompensationIsTheLeastSquaresSolutionWithTheTrotsTwoStance
       Jcu.middleRows<3>(3 * j) = J.topLeftCorner<3, 6>();
       fcomp.segment<3>(3 * j++) = out.compensation[i];
     }
-    const Eigen::Matrix<double, 6, 1> rhs = C.head<6>() + M.topRightCorner<6, 12>() * out.ddq.tail<12>();
     const Eigen::Matrix<double, 6, 1> residual = Jcu.transpose() * fcomp - rhs;
     EXPECT_GT(rhs.norm(), 0.01);
     EXPECT_LT((Jcu * residual).norm(), 1e-6 * rhs.norm());  // the normal equations

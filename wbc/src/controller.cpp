@@ -46,9 +46,9 @@ void ControllerConfig::validate() const {
   };
   named("variant", variant, ocp::parseVariant);
   named("gait", gait, ocp::parseGait);
+  named("timing", timing, ocp::parseSolveClock);
   require(solver == "ddp" || solver == "ipopt", "solver", solver, "'ddp' or 'ipopt'");
   require(mpcMode == "sync" || mpcMode == "thread", "mpc_mode", mpcMode, "'sync' or 'thread'");
-  require(timing == "model" || timing == "wall", "timing", timing, "'model' or 'wall'");
   require(mpcBudget > 0.0 && mpcBudget <= 10.0, "mpc_budget", mpcBudget, "in (0, 10] s");
   require(kp >= 0.0 && kp <= 1e3, "kp", kp, "in [0, 1000] N·m/rad");
   require(kd >= 0.0 && kd <= 1e2, "kd", kd, "in [0, 100] N·m·s/rad");

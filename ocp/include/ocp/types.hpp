@@ -32,8 +32,12 @@ using Contacts = std::array<bool, kFeet>;
 using Vector12 = Eigen::Matrix<double, 12, 1>;
 
 using FootVectors = std::array<Vector3, kFeet>;
-/// Four zero vectors (Eigen does not zero-initialise).
-inline FootVectors zeroFeet() { return {Vector3::Zero(), Vector3::Zero(), Vector3::Zero(), Vector3::Zero()}; }
+/// Four vectors of one value each (Eigen's default constructor leaves them uninitialised).
+inline FootVectors constantFeet(double value) {
+  const Vector3 c = Vector3::Constant(value);
+  return {c, c, c, c};
+}
+inline FootVectors zeroFeet() { return constantFeet(0.0); }
 
 /// Number of feet in stance.
 inline int stanceCount(const Contacts& c) { return int(c[0]) + int(c[1]) + int(c[2]) + int(c[3]); }

@@ -13,13 +13,9 @@ namespace wbc {
 
 using robot::Vector3;
 using robot::Vector6;
-using FootVectors = std::array<Vector3, 4>;
+using ocp::constantFeet;
+using ocp::FootVectors;
 using Contacts = std::array<bool, 4>;
-/// Four vectors of one value each (Eigen's own default constructor leaves them uninitialised).
-inline FootVectors constantFeet(double value) {
-  const Vector3 c = Vector3::Constant(value);
-  return {c, c, c, c};
-}
 
 struct WbcConfig {
   double kp = 10.0;            ///< task position gain (1/s²)
@@ -59,8 +55,8 @@ struct WbcConfig {
 /// one swing matter, so its drift is harmless). Feet order FL, FR, HL, HR.
 struct WbcInput {
   Contacts contacts{};       ///< stance flags
-  FootVectors forces = constantFeet(0.0);  ///< f_MPC of stance feet, W axes (N)
-  FootVectors feetPosition = constantFeet(0.0), feetVelocity = constantFeet(0.0), feetAcceleration = constantFeet(0.0);  ///< swing-foot targets in W (stance: ignored)
+  FootVectors forces = ocp::zeroFeet();  ///< f_MPC of stance feet, W axes (N)
+  FootVectors feetPosition = ocp::zeroFeet(), feetVelocity = ocp::zeroFeet(), feetAcceleration = ocp::zeroFeet();  ///< swing-foot targets in W (stance: ignored)
   ocp::Twist2d reference;    ///< v*: forward, lateral in the base heading frame, yaw rate
 };
 
@@ -70,8 +66,8 @@ struct WbcOutput {
   robot::JointVector v = robot::JointVector::Zero();    ///< v* (rad/s)
   robot::JointVector tau = robot::JointVector::Zero();  ///< τ_ff (N·m)
   Eigen::Matrix<double, 18, 1> ddq = Eigen::Matrix<double, 18, 1>::Zero();  ///< q̈_IK + [δq̈; 0]
-  FootVectors forces = constantFeet(0.0);        ///< f_MPC + f_comp + δf, W axes (N)
-  FootVectors compensation = constantFeet(0.0);  ///< f_comp
+  FootVectors forces = ocp::zeroFeet();        ///< f_MPC + f_comp + δf, W axes (N)
+  FootVectors compensation = ocp::zeroFeet();  ///< f_comp
   QpStatus qpStatus = QpStatus::Optimal;
   int qpIterations = 0;
 };
