@@ -41,10 +41,6 @@ OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProf
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
     for (const auto& [name, value] : settings.options) setOption(*app->Options(), name, value);
     if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
-    if (settings.deadline > 0.0) {
-      nlp->deadline = std::chrono::steady_clock::now() +
-                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(settings.deadline));
-    }
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
     plan.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
     plan.status = statusName(status, nlp->deadlineHit);

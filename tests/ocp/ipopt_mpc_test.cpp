@@ -194,15 +194,24 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
   ASSERT_TRUE(sol2.ok) << sol2.status;
   EXPECT_NEAR(kinematicViolation(f, sol2), violation, 0.01 * violation);
   // the next (warm) updates end within their 5-iteration budget, never "infeasible"; each continues from
-  // the last. (Unbounded, they converge to the same least violation in 35–89 iterations: a warm start
-  // helps little on this degenerate problem, so they stop at the deadline and the DDP plan stands in.)
+  // the last. Without a deadline they converge to the same least violation, but a warm start helps
+  // little on this degenerate problem (the iterations are printed), so with one they stop at the
+  // deadline and the DDP plan stands in.
+  IpoptSettings unbounded = s;
+  unbounded.deadline = 0.0;
+  IpoptMpc free(f, unbounded);
   GaitSchedule g = gait;
+  (void)free.update(standingInput({}), g);
   for (int k = 0; k < 10; ++k) {
     g.roll();
     const MpcSolution& w = mpc.update(standingInput({}), g);
-    std::printf("  warm %d: %s, %d iterations, violation %.4f m²\n", k, w.status, w.iterations, kinematicViolation(f, w));
+    const MpcSolution& u = free.update(standingInput({}), g);
+    std::printf("  warm %d: %s after %d iterations (violation %.4f m²); without a deadline %s after %d (%.4f m²)\n", k,
+                w.status, w.iterations, kinematicViolation(f, w), u.status, u.iterations, kinematicViolation(f, u));
     EXPECT_LE(w.iterations, 5) << k;
     EXPECT_TRUE(w.ok || std::string(w.status) == "deadline") << k << ": " << w.status;
+    ASSERT_TRUE(u.ok) << k << ": " << u.status;
+    EXPECT_NEAR(kinematicViolation(f, u), violation, 0.01 * violation) << k;
   }
 }
 

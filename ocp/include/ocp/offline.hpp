@@ -14,12 +14,13 @@ struct OfflineTrajectory {
   double dt = 0.02;
 };
 
-/// `base` for a whole-scenario solve: no wall-clock deadline, up to 500 iterations.
+/// `base` for a whole-scenario solve: no deadline, up to 500 iterations.
 IpoptSettings offlineSettings(IpoptSettings base = {});
 
 /// Plans `profile` (from rest at the origin, the CoM at `height`, feet under the shoulders) over
 /// N = duration / Δt nodes with the formulation's variant (footsteps: every foothold free), cold-started
-/// from the reference and the heuristic footholds, solved by Ipopt with `settings` (no warm start).
+/// from the reference and the heuristic footholds, solved by Ipopt with `settings` (no warm start; the
+/// deadlines are the MPC's and do not apply: the iteration limit is `options.max_iter`).
 OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProfile& profile, GaitType gait,
                               const IpoptSettings& settings, double height);
 
