@@ -3,6 +3,9 @@
 find_package(PkgConfig REQUIRED)
 # Debian's Ipopt has no CMake config; pkg-config supplies -DHAVE_CSTDDEF (needed by IpSmartPtr.hpp).
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# SuiteSparse's AMD (libsuitesparse-dev): the fill-reducing order of our sparse LDLT.
+find_path(AMD_INCLUDE_DIR amd.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(AMD_LIBRARY amd REQUIRED)
 
 function(solo_ocp_library name robot_library)
   add_library(${name} ${ARGN}
@@ -14,9 +17,12 @@ function(solo_ocp_library name robot_library)
     src/mpc.cpp
     src/centroidal_nlp.cpp
     src/ipopt_mpc.cpp
-    src/offline.cpp)
+    src/offline.cpp
+    src/sparse_ldlt.cpp
+    src/ipopt_linear_solver.cpp)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(${name} PUBLIC ${robot_library} PRIVATE PkgConfig::IPOPT solo_warnings)
+  target_include_directories(${name} PRIVATE ${AMD_INCLUDE_DIR})
+  target_link_libraries(${name} PUBLIC ${robot_library} PRIVATE PkgConfig::IPOPT ${AMD_LIBRARY} solo_warnings)
   target_compile_definitions(${name} PUBLIC SOLO_OCP_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
 endfunction()
 

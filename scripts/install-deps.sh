@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev
-  coinor-libipopt-dev
+  coinor-libipopt-dev libsuitesparse-dev   # Ipopt; AMD for our KKT factorisation
   libbullet-dev libbullet-extras-dev
   liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   libsundials-dev

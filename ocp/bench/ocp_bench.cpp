@@ -3,11 +3,15 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+
+#include <dmumps_c.h>
 
 #include "ocp/ipopt_mpc.hpp"
 #include "ocp/offline.hpp"
 #include "ocp/mpc.hpp"
+#include "ocp/sparse_ldlt.hpp"
 #include "robot/robot.hpp"
 #include "support/centroidal_loop.hpp"
 
@@ -124,16 +128,20 @@ BENCHMARK(BM_DdpIteration)
     ->ArgNames({"variant", "horizon"})
     ->Unit(benchmark::kMicrosecond);
 
+const char* solverName(int64_t s) { return s == 0 ? "ldlt" : "mumps"; }
+
 // The Ipopt hard-constraint MPC on the same recorded inputs: warm-started (arg 1 = 1) or cold, no deadline
-// (full solves to tol 1e-6). Counters: per-update median, p99 (ms), iterations, failures.
+// (full solves to tol 1e-6), with our linear solver (arg 2 = 0) or MUMPS (1). Counters: per-update
+// median, p99 (ms), iterations, failures.
 void BM_IpoptMpcUpdate(benchmark::State& st) {
   const Variant variant = static_cast<Variant>(st.range(0));
   const bool warm = st.range(1) == 1;
-  const Recording rec = record(variant, 24, true);  // the Ipopt MPC's own closed loop
+  const Recording rec = record(variant, 24, true);  // the Ipopt MPC's own closed loop (with ldlt)
   const CentroidalFormulation f(OcpConfig{}, constants(), variant);
   IpoptSettings settings;
   settings.deadline = 0.0;
   settings.warmStart = warm;
+  settings.options["linear_solver"] = solverName(st.range(2));
   IpoptMpc mpc(f, settings);
   ReplayStats r;
   for (auto _ : st) replay(mpc, rec, r, warm ? -1 : 100, warm);  // cold solves: the first 2 s
@@ -141,11 +149,11 @@ void BM_IpoptMpcUpdate(benchmark::State& st) {
   st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
   st.counters["iterations"] = r.iterations / r.updates;
   st.counters["failures"] = r.failures;
-  st.SetLabel(variantName(variant) + (warm ? " warm" : " cold"));
+  st.SetLabel(variantName(variant) + (warm ? " warm " : " cold ") + solverName(st.range(2)));
 }
 BENCHMARK(BM_IpoptMpcUpdate)
-    ->ArgsProduct({{0, 1, 2}, {1, 0}})
-    ->ArgNames({"variant", "warm"})
+    ->ArgsProduct({{0, 1, 2}, {1, 0}, {0, 1}})
+    ->ArgNames({"variant", "warm", "solver"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
@@ -156,7 +164,8 @@ void BM_OfflinePlan(benchmark::State& st) {
   const CentroidalFormulation f(OcpConfig{}, constants(), Variant::Footsteps);
   const VelocityProfile profile = N == 500 ? VelocityProfile::named("forward")
                                            : VelocityProfile({{0, 0, 0, 0}, {N * 0.02 - 1.0, 0.5, 0.0, 0.3}});
-  const IpoptSettings settings = offlineSettings();
+  IpoptSettings settings = offlineSettings();
+  settings.options["linear_solver"] = solverName(st.range(1));
   const double h = constants().comHeight;
   int iterations = 0;
   bool ok = true;
@@ -168,8 +177,87 @@ void BM_OfflinePlan(benchmark::State& st) {
   st.counters["iterations"] = iterations;
   st.counters["us_per_node"] = benchmark::Counter(N, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   if (!ok) st.SkipWithError("the offline plan failed");
+  st.SetLabel(solverName(st.range(1)));
 }
-BENCHMARK(BM_OfflinePlan)->Arg(60)->Arg(125)->Arg(250)->Arg(500)->ArgName("nodes")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OfflinePlan)
+    ->ArgsProduct({{60, 125, 250, 500}, {0, 1}})
+    ->ArgNames({"nodes", "solver"})
+    ->Unit(benchmark::kMillisecond);
+
+// One KKT system of the footstep MPC as Ipopt builds it (captured at the first factorisation of the
+// 61st warm update of the closed loop): factorise + solve, ours (arg 0) against MUMPS (arg 1) with
+// Ipopt's settings for it (AMD, pivot threshold 1e-6, scaling 77, no refinement), analysis done once.
+const KktMatrix& footstepKkt() {
+  static const KktMatrix kkt = [] {
+    const Recording rec = record(Variant::Footsteps, 24, true);
+    const CentroidalFormulation f(OcpConfig{}, constants(), Variant::Footsteps);
+    IpoptSettings settings;
+    settings.deadline = 0.0;
+    IpoptMpc mpc(f, settings);
+    GaitSchedule gait(GaitType::Trot);
+    KktMatrix m;
+    for (int k = 0; k <= 60; ++k) {
+      if (k == 60) captureNextIpoptKkt(&m);
+      mpc.update(rec.inputs[k], gait);
+      gait.roll();
+    }
+    return m;
+  }();
+  return kkt;
+}
+
+void BM_KktFactorSolve(benchmark::State& st) {
+  const KktMatrix& kkt = footstepKkt();
+  std::vector<double> rhs(kkt.n);
+  auto fill = [&] {
+    for (int i = 0; i < kkt.n; ++i) rhs[i] = std::sin(1.0 + i);
+  };
+  if (st.range(0) == 0) {
+    SparseLdlt ldlt;
+    ldlt.analyse(kkt.n, kkt.rows, kkt.cols);
+    for (auto _ : st) {
+      ldlt.factorize(kkt.values, 1e-8);  // (Ipopt's ma27_pivtol)
+      fill();
+      ldlt.solve(rhs.data());
+      benchmark::DoNotOptimize(rhs.data());
+    }
+    st.counters["fronts"] = ldlt.fronts();
+    st.counters["factor_reals"] = static_cast<double>(ldlt.factorEntries());
+    st.counters["negative"] = ldlt.negativeEigenvalues();
+    st.SetLabel("ldlt");
+  } else {
+    DMUMPS_STRUC_C id{};
+    id.job = -1, id.par = 1, id.sym = 2, id.comm_fortran = -987654;  // (USE_COMM_WORLD)
+    dmumps_c(&id);
+    std::vector<int> irn(kkt.rows), jcn(kkt.cols);
+    for (int& i : irn) ++i;
+    for (int& j : jcn) ++j;
+    std::vector<double> a(kkt.values);
+    id.n = kkt.n, id.nnz = static_cast<MUMPS_INT8>(a.size()), id.irn = irn.data(), id.jcn = jcn.data(), id.a = a.data();
+    id.icntl[0] = id.icntl[1] = id.icntl[2] = id.icntl[3] = -1;  // silent
+    id.icntl[5] = 7, id.icntl[6] = 0, id.icntl[7] = 77, id.icntl[9] = 0, id.icntl[13] = 10;
+    id.cntl[0] = 1e-6;
+    id.job = 1;
+    dmumps_c(&id);
+    for (auto _ : st) {
+      id.job = 2;
+      dmumps_c(&id);
+      fill();
+      id.rhs = rhs.data();
+      id.job = 3;
+      dmumps_c(&id);
+      benchmark::DoNotOptimize(rhs.data());
+    }
+    st.counters["negative"] = id.infog[11];
+    if (id.infog[0] < 0) st.SkipWithError("MUMPS failed");
+    id.job = -2;
+    dmumps_c(&id);
+    st.SetLabel("mumps");
+  }
+  st.counters["n"] = kkt.n;
+  st.counters["nonzeros"] = static_cast<double>(kkt.values.size());
+}
+BENCHMARK(BM_KktFactorSolve)->Arg(0)->Arg(1)->ArgName("solver")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -14,9 +14,9 @@ options:
   max_iter: 100
   mu_strategy: monotone
   hessian_approximation: exact   # limited-memory does not converge on this problem
-  linear_solver: mumps           # the only one Debian's 3.11.9 has
-  mumps_mem_percent: 10
-  mumps_pivot_order: 0           # AMD: a cheaper analysis than the automatic choice (redone every solve)
+  linear_solver: ldlt            # ldlt: ours (ocp::SparseLdlt, in Ipopt's MA27 slot) | mumps: Ipopt's, the reference
+  mumps_mem_percent: 10          # (with mumps)
+  mumps_pivot_order: 0           # (with mumps) AMD: a cheaper analysis than the automatic choice
   fast_step_computation: yes     # no residual check and refinement of each KKT solve: same iterates here
   print_level: 0
   sb: yes

@@ -4,8 +4,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <string>
 
+#include "ocp/ipopt_mpc.hpp"
+#include "ocp/sparse_ldlt.hpp"
 #include "robot/config.hpp"
 
 namespace ocp {
@@ -47,6 +51,25 @@ inline void setOption(Ipopt::OptionsList& options, const std::string& name, cons
   if (options.SetStringValue(name, value)) return;
   throw robot::config::ConfigError("Ipopt option '" + name + "' = '" + value +
                                    "' was rejected by Ipopt (unknown name, wrong type or out of range)");
+}
+
+// Sets the options; linear_solver "ldlt" is our SparseLdlt, in Ipopt's MA27 slot.
+inline void setOptions(Ipopt::OptionsList& o, const std::map<std::string, std::string>& options) {
+  for (const auto& [name, value] : options) {
+    if (name == "linear_solver" && value == "ldlt") {
+      registerIpoptLinearSolver();
+      setOption(o, name, "ma27");
+    } else {
+      setOption(o, name, value);
+    }
+  }
+}
+
+// The process-wide lock when the settings use MUMPS (not thread-safe), none with ours.
+inline std::unique_lock<std::mutex> solverLock(const IpoptSettings& s) {
+  const auto it = s.options.find("linear_solver");
+  if (it != s.options.end() && it->second == "mumps") return std::unique_lock<std::mutex>(ipoptMutex());
+  return {};
 }
 
 }  // namespace ocp

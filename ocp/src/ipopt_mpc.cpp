@@ -42,10 +42,10 @@ struct IpoptMpc::Impl {
       : f(formulation), settings(s), clock(c), N(formulation.config().horizon) {
     settings.validate();
     app = new Ipopt::IpoptApplication(false);
-    for (const auto& [name, value] : settings.options) setOption(*app->Options(), name, value);
+    setOptions(*app->Options(), settings.options);
     if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
     app->Options()->GetIntegerValue("max_iter", maxIter, "");  // (accepted by Ipopt above)
-    for (const auto& [name, value] : settings.warmOptions) setOption(*app->Options(), name, value);  // checked
+    setOptions(*app->Options(), settings.warmOptions);  // (checked)
     setOption(*app->Options(), "warm_start_init_point", "no");
     nlp = new CentroidalNlp(formulation, settings);
     prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.w.resize(N + 1), prev.zW.resize(N + 1), prev.r.resize(N + 1);
@@ -58,7 +58,7 @@ struct IpoptMpc::Impl {
   }
 
   ~Impl() {
-    const std::lock_guard<std::mutex> lock(ipoptMutex());
+    const auto lock = solverLock(settings);
     nlp = nullptr;
     app = nullptr;
   }
@@ -137,10 +137,10 @@ struct IpoptMpc::Impl {
   }
 
   Ipopt::ApplicationReturnStatus solve(bool warm) {
-    const std::lock_guard<std::mutex> lock(ipoptMutex());
+    const auto lock = solverLock(settings);
     setOption(*app->Options(), "warm_start_init_point", warm ? "yes" : "no");
     if (warm) {
-      for (const auto& [name, value] : settings.warmOptions) setOption(*app->Options(), name, value);
+      setOptions(*app->Options(), settings.warmOptions);
     } else {
       const auto mu = settings.options.find("mu_init");
       setOption(*app->Options(), "mu_init", mu == settings.options.end() ? "0.1" : mu->second);
@@ -217,7 +217,7 @@ std::string IpoptMpc::checkDerivatives(const MpcInput& input, const GaitSchedule
   const std::string path = "/tmp/solo12_ipopt_derivative_check_" + std::to_string(::getpid()) + ".txt";
   {
     // Ipopt opens its output file in Initialize: a separate application
-    const std::lock_guard<std::mutex> lock(ipoptMutex());
+    const auto lock = solverLock(impl_->settings);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
     Ipopt::OptionsList& o = *app->Options();
     setOption(o, "derivative_test", "second-order");

@@ -37,9 +37,9 @@ OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProf
   t.dt = c.dt;
   MpcSolution& plan = t.plan;
   {
-    const std::lock_guard<std::mutex> lock(ipoptMutex());
+    const auto lock = solverLock(settings);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
-    for (const auto& [name, value] : settings.options) setOption(*app->Options(), name, value);
+    setOptions(*app->Options(), settings.options);
     if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
     plan.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;

@@ -511,9 +511,9 @@ TEST(WalkConfig, AMapInAUserConfigMergesIntoTheDefaults) {
   const auto& options = c.controller.ipopt.options;
   EXPECT_EQ(options.at("print_level"), "3");
   EXPECT_EQ(options.count("tol"), 0u);  // a null value removes a default
-  EXPECT_EQ(options.at("linear_solver"), "mumps");  // the other defaults stay
+  EXPECT_EQ(options.at("linear_solver"), "ldlt");  // the other defaults stay
   EXPECT_EQ(options.size(), ocp::IpoptSettings{}.options.size() - 1);
-  EXPECT_NE(robot::config::toYaml(c).find("linear_solver: mumps"), std::string::npos);  // the resolved config shows it
+  EXPECT_NE(robot::config::toYaml(c).find("linear_solver: ldlt"), std::string::npos);  // the resolved config shows it
 }
 
 TEST(WalkConfig, NonFiniteAndOutOfRangeNumbersAreRefusedNamingTheKey) {

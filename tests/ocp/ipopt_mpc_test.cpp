@@ -199,6 +199,7 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
   // deadline and the DDP plan stands in.
   IpoptSettings unbounded = s;
   unbounded.deadline = 0.0;
+  unbounded.options["max_iter"] = "1000";
   IpoptMpc free(f, unbounded);
   GaitSchedule g = gait;
   (void)free.update(standingInput({}), g);
@@ -284,23 +285,86 @@ TEST(IpoptMpc, OnTheWallClockADeadlineStopsTheSolve) {
   EXPECT_LE(sol.iterations, 1);
 }
 
-TEST(IpoptMpc, ConcurrentSolvesAreSerialisedNotCrashed) {
-  // MUMPS crashes when two threads solve at once: the process-wide lock makes this safe.
-  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Nonlinear);
-  std::vector<int> ok(2, 0);
-  std::vector<std::thread> threads;
-  for (int t = 0; t < 2; ++t) {
-    threads.emplace_back([&, t] {
-      IpoptSettings s;
-      s.deadline = 0.0;
-      IpoptMpc mpc(f, s);
-      GaitSchedule gait(GaitType::Trot);
-      for (int k = 0; k < 5; ++k, gait.roll()) ok[t] += mpc.update(standingInput({0.1 * t, 0.0, 0.0}), gait).ok;
-    });
+// A receding-horizon run of `updates` warm-started solves (0.3 m/s forward, the trot rolling).
+struct HorizonRun {
+  std::vector<std::string> status;
+  std::vector<int> iterations;
+  std::vector<MpcSolution> plans;
+};
+HorizonRun recedingHorizon(const CentroidalFormulation& f, const std::string& solver, int updates, double vx = 0.3) {
+  IpoptSettings s;
+  s.deadline = 0.0;
+  s.options["linear_solver"] = solver;
+  IpoptMpc mpc(f, s);
+  GaitSchedule gait(GaitType::Trot);
+  HorizonRun run;
+  for (int k = 0; k < updates; ++k, gait.roll()) {
+    const MpcSolution& p = mpc.update(standingInput({vx, 0.0, 0.0}, vx * std::min(1.0, k / 5.0)), gait);
+    run.status.push_back(p.status), run.iterations.push_back(p.iterations), run.plans.push_back(p);
   }
-  for (auto& th : threads) th.join();
-  EXPECT_EQ(ok[0], 5);
-  EXPECT_EQ(ok[1], 5);
+  return run;
+}
+
+double planDifference(const MpcSolution& a, const MpcSolution& b) {
+  double d = 0.0;
+  for (size_t k = 0; k < a.states.size(); ++k) d = std::max(d, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
+  for (size_t k = 0; k < a.forceTrajectory.size(); ++k) {
+    for (int i = 0; i < kFeet; ++i) d = std::max(d, (a.forceTrajectory[k][i] - b.forceTrajectory[k][i]).cwiseAbs().maxCoeff());
+  }
+  for (size_t k = 0; k < a.footholds.size(); ++k) {
+    for (int i = 0; i < kFeet; ++i) d = std::max(d, (a.footholds[k][i] - b.footholds[k][i]).cwiseAbs().maxCoeff());
+  }
+  return d;
+}
+
+TEST_P(IpoptVariants, OurLinearSolverGivesMumpsesIteratesAndPlans) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), GetParam());
+  const HorizonRun ours = recedingHorizon(f, "ldlt", 12), mumps = recedingHorizon(f, "mumps", 12);
+  int itOurs = 0, itMumps = 0;
+  double worst = 0.0;
+  for (size_t k = 0; k < ours.plans.size(); ++k) {
+    SCOPED_TRACE("update " + std::to_string(k));
+    EXPECT_EQ(ours.status[k], mumps.status[k]);
+    EXPECT_NEAR(ours.iterations[k], mumps.iterations[k], std::max(1.0, 0.1 * mumps.iterations[k]));
+    itOurs += ours.iterations[k], itMumps += mumps.iterations[k];
+    worst = std::max(worst, planDifference(ours.plans[k], mumps.plans[k]));
+  }
+  EXPECT_NEAR(itOurs, itMumps, 0.1 * itMumps);
+  EXPECT_LT(worst, 1e-8);
+  std::printf("%s: %d iterations with ldlt, %d with MUMPS; plans differ by %.1e at most\n", variantName(GetParam()).c_str(),
+              itOurs, itMumps, worst);
+}
+
+TEST(IpoptMpc, ConcurrentSolvesWithOurSolverRunUnlockedAndGiveTheSequentialPlans) {
+  // ours keeps its factor in Ipopt's own arrays and its workspace per thread: no lock, same results;
+  // MUMPS (not thread-safe) runs serialised by the process-wide lock
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  for (const std::string solver : {"ldlt", "mumps"}) {
+    SCOPED_TRACE(solver);
+    std::vector<HorizonRun> sequential, parallel(2);
+    for (int t = 0; t < 2; ++t) sequential.push_back(recedingHorizon(f, solver, 6, 0.1 + 0.2 * t));
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 2; ++t) threads.emplace_back([&, t] { parallel[t] = recedingHorizon(f, solver, 6, 0.1 + 0.2 * t); });
+    for (auto& th : threads) th.join();
+    for (int t = 0; t < 2; ++t) {
+      for (size_t k = 0; k < sequential[t].plans.size(); ++k) {
+        EXPECT_STREQ(parallel[t].plans[k].status, "success");
+        EXPECT_EQ(planDifference(parallel[t].plans[k], sequential[t].plans[k]), 0.0);  // bit for bit
+      }
+    }
+  }
+}
+
+TEST(IpoptMpc, AnUnknownLinearSolverIsNamed) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Linear);
+  IpoptSettings s;
+  s.options["linear_solver"] = "ma57";
+  try {
+    IpoptMpc mpc(f, s);
+    FAIL() << "accepted";
+  } catch (const robot::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("options.linear_solver"), std::string::npos) << e.what();
+  }
 }
 
 TEST(IpoptMpc, AnOptionIpoptRejectsIsNamed) {

@@ -42,3 +42,24 @@ TEST(Offline, AWholeScenarioIsPlannedOnceWithHardConstraintsAndWrittenOut) {
   EXPECT_NE(meta.find("\"nodes\": 200"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST(Offline, OurLinearSolverPlansWhatMumpsPlans) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  const VelocityProfile profile({{0.0, 0.0, 0.0, 0.0}, {1.0, 0.4, 0.0, 0.2}, {2.0, 0.4, 0.0, 0.2}});
+  IpoptSettings ours = offlineSettings(), mumps = offlineSettings();
+  ours.options["linear_solver"] = "ldlt";
+  mumps.options["linear_solver"] = "mumps";
+  const MpcSolution a = planOffline(f, profile, GaitType::Trot, ours, soloComHeight()).plan;
+  const MpcSolution b = planOffline(f, profile, GaitType::Trot, mumps, soloComHeight()).plan;
+  ASSERT_TRUE(a.ok) << a.status;
+  EXPECT_STREQ(a.status, b.status);
+  EXPECT_NEAR(a.iterations, b.iterations, 0.1 * b.iterations);
+  double worst = 0.0;
+  for (size_t k = 0; k < a.states.size(); ++k) worst = std::max(worst, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
+  for (size_t k = 0; k < a.forceTrajectory.size(); ++k) {
+    for (int i = 0; i < kFeet; ++i) worst = std::max(worst, (a.forceTrajectory[k][i] - b.forceTrajectory[k][i]).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-8);
+  std::printf("offline, 100 nodes: %d iterations with ldlt, %d with MUMPS; plans differ by %.1e\n", a.iterations,
+              b.iterations, worst);
+}

@@ -10,8 +10,8 @@
 
 namespace ocp {
 
-/// MUMPS (Ipopt's only linear solver here) is not thread-safe: every Ipopt solve in the process, and
-/// the destruction of every Ipopt application, holds this lock. Parallel sweeps use processes.
+/// MUMPS is not thread-safe: with linear_solver "mumps", every Ipopt solve in the process, and the
+/// destruction of every Ipopt application, holds this lock. Our "ldlt" (the default) needs none.
 std::mutex& ipoptMutex();
 
 /// Ipopt's options by Ipopt's own names (values as text: each is applied as an integer, a number or
@@ -25,7 +25,7 @@ struct IpoptSettings {
   /// the late plan and use its fallback meanwhile).
   double coldDeadline = 0.1;
   /// Declared compute time of an update: the footstep MPC's measured cost in the closed loop on the reference machine
-  /// (MUMPS's analysis and the function evaluations, then each iteration).
+  /// (setup: the function evaluations and the first factorisation; then each iteration).
   SolveTimeModel timeModel{2.5e-3, 2.4e-3};
   /// "elastic" (the MPC default): every kinematic row ‖sh − r‖² ≤ d_lim² gets a slack s ≥ 0 with
   /// elastic_weight × s in the objective, so that a limit the data make unreachable (a foot in stance
@@ -42,8 +42,8 @@ struct IpoptSettings {
   double feasibleAtDeadline = 1e-6;
   std::map<std::string, std::string> options = {
       {"tol", "1e-6"}, {"max_iter", "100"}, {"mu_strategy", "monotone"}, {"hessian_approximation", "exact"},
-      {"linear_solver", "mumps"}, {"print_level", "0"}, {"sb", "yes"}, {"mumps_mem_percent", "10"},
-      {"mumps_pivot_order", "0"}, {"fast_step_computation", "yes"}};
+      {"linear_solver", "ldlt"}, {"print_level", "0"}, {"sb", "yes"},
+      {"mumps_mem_percent", "10"}, {"mumps_pivot_order", "0"}, {"fast_step_computation", "yes"}};
   /// Applied on top of `options` for warm-started solves: the recipe that makes interior-point warm starts pay.
   std::map<std::string, std::string> warmOptions = {
       {"warm_start_init_point", "yes"}, {"mu_init", "1e-7"},
@@ -69,6 +69,10 @@ struct IpoptSettings {
     robot::config::require(constraints == "elastic" || constraints == "hard", "constraints", constraints,
                            "'elastic' or 'hard'");
     robot::config::require(elasticWeight > 0.0 && elasticWeight <= 1e12, "elastic_weight", elasticWeight, "in (0, 1e12]");
+    const auto solver = options.find("linear_solver");
+    robot::config::require(solver == options.end() || solver->second == "ldlt" || solver->second == "mumps",
+                           "options.linear_solver", solver == options.end() ? "" : solver->second,
+                           "'ldlt' (ours, the default) or 'mumps' (Ipopt's, the reference)");
     robot::config::require(feasibleAtDeadline >= 0.0 && feasibleAtDeadline <= 1.0, "feasible_at_deadline",
                            feasibleAtDeadline, "in [0, 1]");
   }

@@ -1,0 +1,116 @@
+// SparseLdlt in Ipopt's MA27 slot. The contract (Ipopt's Ma27TSolverInterface): MA27AD analyses the
+// pattern and asks for INFO(5) reals and INFO(6) integers (Ipopt allocates ma27_la_init_factor and
+// ma27_liw_init_factor times that); MA27BD factorises with the values in A(1:NZ) and the pivot
+// threshold CNTL(1), reporting INFO(15) negative eigenvalues, IFLAG 3 with INFO(2) the rank when
+// singular, −3 / −4 with INFO(2) the integers / reals needed when a delayed pivot outgrew the arrays;
+// MA27CD solves with what MA27BD left in A and IW. IW is re-allocated between analysis and
+// factorisation; IKEEP and NSTEPS persist. Here IKEEP holds the serial number of the analysis (a
+// per-thread cache), A(NZ+1:) the factor and IW its integer part, prefixed by NZ.
+#include <coin/IpoptConfig.h>
+#include <coin/HSLLoader.h>
+
+#include <algorithm>
+#include <mutex>
+
+#include "ocp/sparse_ldlt.hpp"
+#include "sparse_ldlt_kernel.hpp"
+
+namespace ocp {
+namespace {
+
+constexpr int kKeepMagic = 0x534f4c4f;  // "SOLO" in IKEEP(1)
+constexpr int kPrefix = 2;              // IW(1:2): NZ, where the factor starts in A
+
+KktMatrix*& captureTarget() {
+  thread_local KktMatrix* target = nullptr;
+  return target;
+}
+
+void ma27id(ipfint* icntl, double* cntl) {
+  std::fill(icntl, icntl + 30, 0);
+  std::fill(cntl, cntl + 5, 0.0);
+  cntl[0] = 1e-8;  // pivot threshold u (Ipopt sets its ma27_pivtol, 1e-8, raised up to 1e-4 if needed)
+}
+
+void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint* /*iw*/, ipfint* /*liw*/, ipfint* ikeep,
+            ipfint* /*iw1*/, ipfint* nsteps, ipfint* /*iflag*/, ipfint* /*icntl*/, double* /*cntl*/, ipfint* info,
+            double* ops) {
+  std::fill(info, info + 20, 0);
+  try {
+    const auto p = ldlt::patternOf(*n, *nz, irn, icn, 1);
+    const auto s = ldlt::plainAnalysis(p);  // (the values may pair zero diagonals: a similar size)
+    ikeep[0] = kKeepMagic;
+    ikeep[1] = static_cast<int>(p->serial & 0x7fffffff);
+    ikeep[2] = static_cast<int>(p->serial >> 31);
+    *nsteps = s->nodes;
+    info[4] = static_cast<int>(std::min<long>(*nz + s->reals, 0x7fffffff));
+    info[5] = static_cast<int>(std::min<long>(kPrefix + s->ints, 0x7fffffff));
+    *ops = static_cast<double>(s->reals);
+  } catch (...) {
+    info[0] = 1;  // Ipopt: "index of a matrix is out of range"
+  }
+}
+
+std::shared_ptr<const ldlt::Pattern> patternOf(const ipfint* ikeep, int n, long nz, const ipfint* irn,
+                                               const ipfint* icn) {
+  if (ikeep[0] == kKeepMagic) {
+    const long serial = static_cast<long>(ikeep[1]) | (static_cast<long>(ikeep[2]) << 31);
+    if (auto p = ldlt::cachedPattern(serial); p && p->n == n && p->nz == nz) return p;
+  }
+  return ldlt::patternOf(n, nz, irn, icn, 1);  // (evicted, or analysed on another thread)
+}
+
+void ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double* a, ipfint* la, ipfint* iw, ipfint* liw,
+            ipfint* ikeep, ipfint* /*nsteps*/, ipfint* maxfrt, ipfint* /*iw1*/, ipfint* /*icntl*/, double* cntl,
+            ipfint* info) {
+  std::fill(info, info + 20, 0);
+  try {
+    const auto p = patternOf(ikeep, *n, *nz, irn, icn);
+    const double u = std::clamp(cntl[0], 1e-12, 0.5);
+    if (KktMatrix*& into = captureTarget(); into) {
+      into->n = *n;
+      into->rows.assign(irn, irn + *nz);
+      into->cols.assign(icn, icn + *nz);
+      for (int& i : into->rows) --i;
+      for (int& j : into->cols) --j;
+      into->values.assign(a, a + *nz);
+      into = nullptr;
+    }
+    iw[0] = *nz;
+    iw[1] = 0;
+    const ldlt::Result r = ldlt::factorize(p, a, u, a + *nz, static_cast<long>(*la) - *nz, iw + kPrefix,
+                                           static_cast<long>(*liw) - kPrefix);
+    if (!r.stored) {
+      const bool ints = kPrefix + r.ints > *liw;
+      info[0] = ints ? -3 : -4;
+      info[1] = static_cast<int>(std::min<long>(ints ? kPrefix + r.ints : *nz + r.reals, 0x7fffffff));
+      return;
+    }
+    *maxfrt = std::max(r.maxFront, 1);
+    info[8] = static_cast<int>(std::min<long>(r.reals, 0x7fffffff));
+    info[9] = static_cast<int>(std::min<long>(r.ints, 0x7fffffff));
+    info[14] = r.negative;
+    if (r.zero > 0) {
+      info[0] = 3;
+      info[1] = *n - r.zero;
+    }
+  } catch (...) {
+    info[0] = -1;
+  }
+}
+
+void ma27cd(ipfint* /*n*/, double* a, ipfint* /*la*/, ipfint* iw, ipfint* /*liw*/, double* w, ipfint* /*maxfrt*/,
+            double* rhs, ipfint* /*iw1*/, ipfint* /*nsteps*/, ipfint* /*icntl*/, double* /*cntl*/) {
+  ldlt::solve(a + iw[0], iw + kPrefix, rhs, w);  // (no factor: nothing to do; MA27CD reports nothing)
+}
+
+}  // namespace
+
+void captureNextIpoptKkt(KktMatrix* into) { captureTarget() = into; }
+
+void registerIpoptLinearSolver() {
+  static std::once_flag once;
+  std::call_once(once, [] { LSL_setMA27(&ma27ad, &ma27bd, &ma27cd, &ma27id); });
+}
+
+}  // namespace ocp

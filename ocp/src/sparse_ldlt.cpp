@@ -1,0 +1,858 @@
+// Multifrontal LDLᵀ with threshold 1×1 / 2×2 pivoting and delayed pivots (Duff & Reid's scheme, written
+// from the textbook algorithm): analysis (AMD, elimination tree, supernodes), numeric factorisation of
+// dense fronts, solve.
+#include "ocp/sparse_ldlt.hpp"
+
+#include <amd.h>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "sparse_ldlt_kernel.hpp"
+
+namespace ocp::ldlt {
+namespace {
+
+constexpr int kMagic = 0x4c444c54;  // "LDLT": marks a factor written by us
+constexpr int kHeader = 4;          // magic, n, nodes, zero pivots; then one offset per node
+constexpr int kNodeHeader = 4;      // f, k, offset (low, high 31 bits); then f indices, k pivot codes
+constexpr double kZero = 1e-14;
+constexpr long kProductThreshold = 30000;  // m² k above which Eigen's product beats plain loops     // a pivot below kZero × its row's largest entry of A is zero
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+  return h;
+}
+
+std::uint64_t patternHash(int n, long nz, const int* irn, const int* jcn) {
+  std::uint64_t h = mix(static_cast<std::uint64_t>(n), static_cast<std::uint64_t>(nz));
+  for (long t = 0; t < nz; ++t) h = mix(h, (static_cast<std::uint64_t>(irn[t]) << 32) ^ static_cast<unsigned>(jcn[t]));
+  return h;
+}
+
+}  // namespace
+
+namespace {
+
+// A small LRU cache per thread (the MPC repeats a handful of patterns).
+template <class T>
+class ThreadCache {
+ public:
+  template <class Match>
+  std::shared_ptr<const T> find(Match match) {
+    for (Entry& e : entries_) {
+      if (match(*e.value)) return e.lastUse = ++clock_, e.value;
+    }
+    return nullptr;
+  }
+  void insert(std::shared_ptr<const T> v) {
+    if (entries_.size() < 32) {
+      entries_.push_back({std::move(v), ++clock_});
+    } else {
+      *std::min_element(entries_.begin(), entries_.end(),
+                        [](const Entry& x, const Entry& y) { return x.lastUse < y.lastUse; }) = Entry{std::move(v), ++clock_};
+    }
+  }
+
+ private:
+  struct Entry {
+    std::shared_ptr<const T> value;
+    long lastUse;
+  };
+  std::vector<Entry> entries_;
+  long clock_ = 0;
+};
+
+thread_local ThreadCache<Pattern> patterns;
+thread_local ThreadCache<Symbolic> analyses;
+
+std::shared_ptr<const Pattern> buildPattern(int n, long nz, const int* irn, const int* jcn, int base, std::uint64_t hash) {
+  if (n <= 0) throw std::invalid_argument("sparse LDLT: order n = " + std::to_string(n) + " must be positive");
+  if (nz < 0) throw std::invalid_argument("sparse LDLT: " + std::to_string(nz) + " entries");
+  for (long t = 0; t < nz; ++t) {
+    if (irn[t] - base < 0 || irn[t] - base >= n || jcn[t] - base < 0 || jcn[t] - base >= n) {
+      throw std::invalid_argument("sparse LDLT: entry " + std::to_string(t) + " at (" + std::to_string(irn[t]) + ", " +
+                                  std::to_string(jcn[t]) + ") is outside the order " + std::to_string(n));
+    }
+  }
+  static std::atomic<long> serials{0};
+  auto p = std::make_shared<Pattern>();
+  p->serial = ++serials;
+  p->n = n;
+  p->nz = nz;
+  p->hash = hash;
+  p->entryRow.resize(nz), p->entryCol.resize(nz);
+  for (long t = 0; t < nz; ++t) p->entryRow[t] = irn[t] - base, p->entryCol[t] = jcn[t] - base;
+  // the symmetric adjacency without the diagonal, sorted, no duplicates
+  std::vector<int>& ap = p->ap;
+  std::vector<int>& ai = p->ai;
+  ap.assign(n + 1, 0);
+  std::vector<int> deg(n, 0);
+  for (long t = 0; t < nz; ++t) {
+    const int i = p->entryRow[t], j = p->entryCol[t];
+    if (i != j) ++deg[i], ++deg[j];
+  }
+  for (int j = 0; j < n; ++j) ap[j + 1] = ap[j] + deg[j];
+  ai.resize(ap[n]);
+  std::vector<long> entryOf(ap[n]);
+  std::vector<int> next(ap.begin(), ap.end() - 1);
+  for (long t = 0; t < nz; ++t) {
+    const int i = p->entryRow[t], j = p->entryCol[t];
+    if (i != j) entryOf[next[j]] = t, ai[next[j]++] = i, entryOf[next[i]] = t, ai[next[i]++] = j;
+  }
+  p->aiEntry.resize(ap[n]);
+  int w = 0;
+  std::vector<std::pair<int, long>> column;
+  for (int j = 0; j < n; ++j) {
+    const int begin = ap[j], end = ap[j + 1];
+    column.clear();
+    for (int q = begin; q < end; ++q) column.push_back({ai[q], entryOf[q]});
+    std::sort(column.begin(), column.end());
+    ap[j] = w;
+    for (size_t q = 0; q < column.size(); ++q) {
+      if (q == 0 || column[q].first != column[q - 1].first) ai[w] = column[q].first, p->aiEntry[w++] = column[q].second;
+    }
+  }
+  ap[n] = w;
+  ai.resize(w);
+  p->aiEntry.resize(w);
+  p->byDegree.resize(n);
+  for (int i = 0; i < n; ++i) p->byDegree[i] = i;
+  std::stable_sort(p->byDegree.begin(), p->byDegree.end(), [&](int a, int b) { return ap[a + 1] - ap[a] < ap[b + 1] - ap[b]; });
+  return p;
+}
+
+std::uint64_t pairingHash(const std::vector<int>& partner, int n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (int i = 0; i < n; ++i) {
+    if (partner[i] > i) h = mix(h, (static_cast<std::uint64_t>(i) << 32) | static_cast<unsigned>(partner[i]));
+  }
+  return h;
+}
+
+// The analysis: AMD on the graph with each pair (i, partner[i]) one vertex, the pair's members
+// consecutive and in one front; elimination tree, postorder, column structures, supernodes.
+std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pat, const std::vector<int>& partner,
+                                        std::uint64_t pairing) {
+  const Pattern& P = *pat;
+  const int n = P.n;
+  const long nz = P.nz;
+  const std::vector<int>& ap = P.ap;
+  const std::vector<int>& ai = P.ai;
+  auto s = std::make_shared<Symbolic>();
+  s->pattern = pat;
+  s->pairing = pairing;
+
+  // Fill-reducing order (AMD) of the compressed graph, expanded; then the elimination tree (Liu).
+  std::vector<int> order(n);
+  {
+    std::vector<int> vertexOf(n), first(n, -1), second(n, -1);  // compressed vertex → its members
+    int nv = 0;
+    for (int i = 0; i < n; ++i) {
+      if (partner[i] >= 0 && partner[i] < i) continue;  // (with its partner)
+      vertexOf[i] = nv, first[nv] = i;
+      if (partner[i] > i) vertexOf[partner[i]] = nv, second[nv] = partner[i];
+      ++nv;
+    }
+    std::vector<int> cp(nv + 1, 0), ci, mark(nv, -1);
+    for (int v = 0; v < nv; ++v) {
+      for (int member : {first[v], second[v]}) {
+        if (member < 0) continue;
+        for (int q = ap[member]; q < ap[member + 1]; ++q) {
+          const int u = vertexOf[ai[q]];
+          if (u != v && mark[u] != v) mark[u] = v, ci.push_back(u);
+        }
+      }
+      cp[v + 1] = static_cast<int>(ci.size());
+    }
+    std::vector<int> corder(nv);
+    if (ci.empty()) {
+      for (int v = 0; v < nv; ++v) corder[v] = v;  // diagonal: any order
+    } else if (amd_order(nv, cp.data(), ci.data(), corder.data(), nullptr, nullptr) < 0) {
+      throw std::runtime_error("sparse LDLT: AMD ordering failed");
+    }
+    int k = 0;
+    for (int v : corder) {
+      order[k++] = first[v];
+      if (second[v] >= 0) order[k++] = second[v];
+    }
+  }
+  std::vector<int> pos(n);
+  for (int k = 0; k < n; ++k) pos[order[k]] = k;
+  std::vector<int> parent(n, -1), ancestor(n, -1);
+  for (int k = 0; k < n; ++k) {
+    const int j = order[k];
+    for (int q = ap[j]; q < ap[j + 1]; ++q) {
+      for (int r = pos[ai[q]]; r != -1 && r < k;) {
+        const int up = ancestor[r];
+        ancestor[r] = k;
+        if (up == -1) parent[r] = k;
+        r = up;
+      }
+    }
+  }
+  // Postorder of the tree: the final elimination order.
+  std::vector<int> post;
+  {
+    std::vector<int> head(n, -1), nextSibling(n, -1), stack;
+    // children in increasing order, except a pair's first member, visited last: it stays just
+    // before its partner (its parent)
+    for (int k = n - 1; k >= 0; --k) {
+      if (parent[k] == -1 || (partner[order[k]] >= 0 && pos[partner[order[k]]] == parent[k])) continue;
+      nextSibling[k] = head[parent[k]], head[parent[k]] = k;
+    }
+    for (int k = 0; k < n; ++k) {
+      if (parent[k] == -1 || !(partner[order[k]] >= 0 && pos[partner[order[k]]] == parent[k])) continue;
+      int* link = &head[parent[k]];
+      while (*link != -1) link = &nextSibling[*link];
+      *link = k;
+    }
+    post.reserve(n);
+    for (int root = 0; root < n; ++root) {
+      if (parent[root] != -1) continue;
+      stack.push_back(root);
+      while (!stack.empty()) {
+        const int top = stack.back();
+        if (head[top] != -1) {
+          const int child = head[top];
+          head[top] = nextSibling[child];
+          stack.push_back(child);
+        } else {
+          post.push_back(top);
+          stack.pop_back();
+        }
+      }
+    }
+  }
+  std::vector<int> rank(n);  // AMD position → postorder position
+  for (int k = 0; k < n; ++k) rank[post[k]] = k;
+  std::vector<int> var(n), colPos(n), par(n);
+  for (int k = 0; k < n; ++k) var[k] = order[post[k]];
+  for (int k = 0; k < n; ++k) colPos[var[k]] = k;
+  for (int k = 0; k < n; ++k) par[k] = parent[post[k]] == -1 ? -1 : rank[parent[post[k]]];
+
+  // Column structures below the diagonal (postorder positions): A's column merged with the children's.
+  std::vector<std::vector<int>> structure(n);
+  std::vector<int> count(n), childCount(n, 0);
+  {
+    std::vector<int> mark(n, -1);
+    std::vector<std::vector<int>> kids(n);
+    for (int k = 0; k < n; ++k) {
+      if (par[k] != -1) kids[par[k]].push_back(k), ++childCount[par[k]];
+    }
+    for (int k = 0; k < n; ++k) {
+      std::vector<int>& st = structure[k];
+      mark[k] = k;
+      const int j = var[k];
+      for (int q = ap[j]; q < ap[j + 1]; ++q) {
+        const int r = colPos[ai[q]];
+        if (r > k && mark[r] != k) mark[r] = k, st.push_back(r);
+      }
+      for (int c : kids[k]) {
+        for (int r : structure[c]) {
+          if (mark[r] != k) mark[r] = k, st.push_back(r);
+        }
+      }
+      std::sort(st.begin(), st.end());
+      count[k] = static_cast<int>(st.size());
+    }
+  }
+
+  // Fundamental supernodes: k + 1 continues k's when k is its only child and the structures nest.
+  std::vector<int> snodeOf(n);
+  std::vector<int> snodeFirst, snodeLast;
+  for (int k = 0; k < n; ++k) {
+    const bool pair = k > 0 && partner[var[k - 1]] == var[k] && par[k - 1] == k;  // one front for a pair
+    if (k > 0 && par[k - 1] == k && (pair || (childCount[k] == 1 && count[k - 1] == count[k] + 1))) {
+      snodeOf[k] = snodeOf[k - 1];
+      snodeLast.back() = k;
+    } else {
+      snodeOf[k] = static_cast<int>(snodeFirst.size());
+      snodeFirst.push_back(k);
+      snodeLast.push_back(k);
+    }
+  }
+  const int ns = static_cast<int>(snodeFirst.size());
+  // Relaxed amalgamation (CHOLMOD's rule): a child merges into its parent when the merged front stays
+  // small or adds few explicit zeros. Columns of a node need not be contiguous.
+  std::vector<int> sParent(ns, -1), sCols(ns), sRows(ns), into(ns);
+  std::vector<long> sTrue(ns);  // true nonzeros of L in the node (its dense trapezoid when fundamental)
+  for (int q = 0; q < ns; ++q) {
+    const int last = snodeLast[q];
+    sParent[q] = par[last] == -1 ? -1 : snodeOf[par[last]];
+    sCols[q] = last - snodeFirst[q] + 1;
+    sRows[q] = count[last];
+    const long c = sCols[q];
+    sTrue[q] = c * (c + 1) / 2 + c * sRows[q];
+    into[q] = q;
+  }
+  auto findRoot = [&](int q) {
+    while (into[q] != q) q = into[q] = into[into[q]];
+    return q;
+  };
+  for (int q = 0; q < ns; ++q) {  // children precede parents (postorder)
+    const int p = sParent[q];
+    if (p == -1) continue;
+    const long nc = sCols[q] + sCols[p], nr = sRows[p];
+    const long stored = nc * (nc + 1) / 2 + nc * nr;
+    const double zeros = static_cast<double>(stored - sTrue[q] - sTrue[p]) / static_cast<double>(stored);
+    const bool merge = nc <= 4 || (nc <= 16 && zeros < 0.8) || (nc <= 48 && zeros < 0.1) || zeros < 0.05;
+    if (!merge) continue;
+    into[q] = p;
+    sCols[p] = static_cast<int>(nc);
+    sTrue[p] += sTrue[q];
+  }
+  // Nodes: the surviving supernodes, in the order of their last column (a postorder of the node tree).
+  std::vector<int> nodeOf(ns, -1);
+  int nodes = 0;
+  for (int q = 0; q < ns; ++q) {
+    if (into[q] == q) nodeOf[q] = nodes++;
+  }
+  s->nodes = nodes;
+  s->parent.assign(nodes, -1);
+  s->children.assign(nodes, 0);
+  std::vector<int> colNode(n);
+  for (int k = 0; k < n; ++k) colNode[k] = nodeOf[findRoot(snodeOf[k])];
+  std::vector<int> nodeLast(nodes);
+  for (int q = 0; q < ns; ++q) {
+    if (into[q] != q) continue;
+    const int v = nodeOf[q];
+    nodeLast[v] = snodeLast[q];
+    const int p = sParent[q];
+    s->parent[v] = p == -1 ? -1 : nodeOf[findRoot(p)];
+    if (s->parent[v] != -1) ++s->children[s->parent[v]];
+  }
+  // Columns per node (postorder positions ascending), rows: the last column's structure.
+  s->colStart.assign(nodes + 1, 0);
+  for (int k = 0; k < n; ++k) ++s->colStart[colNode[k] + 1];
+  for (int v = 0; v < nodes; ++v) s->colStart[v + 1] += s->colStart[v];
+  s->cols.resize(n);
+  {
+    std::vector<int> next(s->colStart.begin(), s->colStart.end() - 1);
+    for (int k = 0; k < n; ++k) s->cols[next[colNode[k]]++] = var[k];
+  }
+  s->rowStart.assign(nodes + 1, 0);
+  for (int v = 0; v < nodes; ++v) s->rowStart[v + 1] = s->rowStart[v] + count[nodeLast[v]];
+  s->rows.resize(s->rowStart[nodes]);
+  for (int v = 0; v < nodes; ++v) {
+    const std::vector<int>& st = structure[nodeLast[v]];
+    for (size_t q = 0; q < st.size(); ++q) s->rows[s->rowStart[v] + q] = var[st[q]];
+  }
+  // Entries by node: the node of the earlier of their two columns.
+  s->entryStart.assign(nodes + 1, 0);
+  std::vector<int> entryNode(nz);
+  for (long t = 0; t < nz; ++t) {
+    entryNode[t] = colNode[std::min(colPos[P.entryRow[t]], colPos[P.entryCol[t]])];
+    ++s->entryStart[entryNode[t] + 1];
+  }
+  for (int v = 0; v < nodes; ++v) s->entryStart[v + 1] += s->entryStart[v];
+  s->entry.resize(nz);
+  {
+    std::vector<int> next(s->entryStart.begin(), s->entryStart.end() - 1);
+    for (long t = 0; t < nz; ++t) s->entry[next[entryNode[t]]++] = t;
+  }
+  s->reals = 0;
+  s->ints = kHeader + nodes;
+  for (int v = 0; v < nodes; ++v) {
+    const long k = s->colStart[v + 1] - s->colStart[v], f = k + s->rowStart[v + 1] - s->rowStart[v];
+    s->reals += f * k;
+    s->ints += kNodeHeader + f + k;
+    s->maxFront = std::max(s->maxFront, static_cast<int>(f));
+  }
+  return s;
+}
+
+}  // namespace
+
+std::shared_ptr<const Pattern> patternOf(int n, long nz, const int* irn, const int* jcn, int base) {
+  const std::uint64_t h = patternHash(n, nz, irn, jcn);
+  auto found = patterns.find([&](const Pattern& p) {
+    if (p.hash != h || p.n != n || p.nz != nz) return false;
+    for (long t = 0; t < nz; ++t) {
+      if (p.entryRow[t] != irn[t] - base || p.entryCol[t] != jcn[t] - base) return false;
+    }
+    return true;
+  });
+  if (found) return found;
+  auto p = buildPattern(n, nz, irn, jcn, base, h);
+  patterns.insert(p);
+  return p;
+}
+
+std::shared_ptr<const Pattern> cachedPattern(long serial) {
+  return patterns.find([&](const Pattern& p) { return p.serial == serial; });
+}
+
+namespace {
+std::shared_ptr<const Symbolic> analysisFor(const std::shared_ptr<const Pattern>& p, const std::vector<int>& partner) {
+  const std::uint64_t pairing = pairingHash(partner, p->n);
+  auto found = analyses.find([&](const Symbolic& s) { return s.pattern == p && s.pairing == pairing; });
+  if (found) return found;
+  auto s = analyse(p, partner, pairing);
+  analyses.insert(s);
+  return s;
+}
+}  // namespace
+
+std::shared_ptr<const Symbolic> plainAnalysis(const std::shared_ptr<const Pattern>& p) {
+  return analysisFor(p, std::vector<int>(p->n, -1));
+}
+
+namespace {
+
+/// The per-thread working memory of a factorisation: grows to the largest problem, never shrinks.
+struct Workspace {
+  std::vector<double> front, stackValues, scale, bestValue, diagonal, product;
+  std::vector<int> map, stackIndices, index, pivot, partner, location;
+  struct Block {
+    long values, indices;
+    int m, delayed;
+  };
+  std::vector<Block> stack;
+};
+
+template <class T>
+void ensure(std::vector<T>& v, size_t n) {
+  if (v.size() < n) v.resize(n);
+}
+
+// Swaps variables a < b of the symmetric front F (lower triangle, column-major, leading dimension f).
+void symmetricSwap(double* F, int f, int a, int b, int* index) {
+  if (a == b) return;
+  auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
+  std::swap(at(a, a), at(b, b));
+  for (int i = 0; i < a; ++i) std::swap(at(a, i), at(b, i));
+  for (int i = a + 1; i < b; ++i) std::swap(at(i, a), at(b, i));
+  for (int i = b + 1; i < f; ++i) std::swap(at(i, a), at(i, b));
+  std::swap(index[a], index[b]);
+}
+
+struct FrontResult {
+  int eliminated = 0, negative = 0, zero = 0;
+};
+
+// Partial factorisation of a front: eliminates pivots among the fully summed [0, nfs) (all of them at
+// a root), leaving the Schur complement in F[k:, k:]. Column p of F becomes L's (D on the diagonal; a
+// 2×2 block's off-diagonal at (p + 1, p)). pivot[p]: 1 a 1×1, 2 / 3 the two of a 2×2, 0 a zero pivot.
+FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* index, int* pivot, const double* scale,
+                        double* work) {
+  auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
+  FrontResult res;
+  int p = 0;
+  // the largest |entry| of column j over rows p.. other than j and (optionally) `skip`; the largest
+  // fully summed one in `partner`
+  auto columnMax = [&](int j, int skip, int* partner) {
+    double g = 0.0, gfs = 0.0;
+    for (int i = p; i < j; ++i) {
+      if (i == skip) continue;
+      const double v = std::abs(at(j, i));
+      g = std::max(g, v);
+      if (partner && v > gfs) gfs = v, *partner = i;
+    }
+    for (int i = j + 1; i < f; ++i) {
+      if (i == skip) continue;
+      const double v = std::abs(at(i, j));
+      g = std::max(g, v);
+      if (partner && i < nfs && v > gfs) gfs = v, *partner = i;
+    }
+    return g;
+  };
+  auto eliminate1 = [&](int q) {
+    const double d = at(q, q);
+    const double* lc = &at(0, q);
+    for (int c = q + 1; c < nfs; ++c) {  // (the columns beyond nfs: one product at the end)
+      const double w = at(c, q) / d;
+      if (w == 0.0) continue;
+      double* col = &at(0, c);
+      for (int i = c; i < f; ++i) col[i] -= w * lc[i];
+    }
+    double* l = &at(0, q);
+    for (int i = q + 1; i < f; ++i) l[i] /= d;
+    pivot[q] = 1;
+    if (d < 0.0) ++res.negative;
+  };
+  auto eliminate2 = [&](int q) {
+    const double a = at(q, q), b = at(q + 1, q), c = at(q + 1, q + 1), det = a * c - b * b;
+    const double* c0 = &at(0, q);
+    const double* c1 = &at(0, q + 1);
+    for (int col = q + 2; col < nfs; ++col) {
+      const double x0 = at(col, q), x1 = at(col, q + 1);
+      const double w0 = (c * x0 - b * x1) / det, w1 = (a * x1 - b * x0) / det;
+      if (w0 == 0.0 && w1 == 0.0) continue;
+      double* cc = &at(0, col);
+      for (int i = col; i < f; ++i) cc[i] -= w0 * c0[i] + w1 * c1[i];
+    }
+    double* l0 = &at(0, q);
+    double* l1 = &at(0, q + 1);
+    for (int i = q + 2; i < f; ++i) {
+      const double x0 = l0[i], x1 = l1[i];
+      l0[i] = (c * x0 - b * x1) / det;
+      l1[i] = (a * x1 - b * x0) / det;
+    }
+    pivot[q] = 2, pivot[q + 1] = 3;
+    if (det < 0.0) {
+      ++res.negative;
+    } else if (a + c < 0.0) {
+      res.negative += 2;
+    }
+  };
+  // the 2×2 test: |P⁻¹| (γ_j, γ_r)ᵀ ≤ 1/u componentwise, γ the columns' largest other entries
+  auto accept2 = [&](int j, int r, double uu) {
+    const int lo = std::min(j, r), hi = std::max(j, r);
+    const double a = at(j, j), b = at(hi, lo), c = at(r, r), det = a * c - b * b;
+    const double tiny = kZero * std::max(scale[index[j]], scale[index[r]]);
+    if (std::abs(b) <= tiny || std::abs(det) <= kZero * std::max(std::abs(a * c), b * b)) return false;
+    const double gj = columnMax(j, r, nullptr), gr = columnMax(r, j, nullptr);
+    return (std::abs(c) * gj + std::abs(b) * gr) * uu <= std::abs(det) &&
+           (std::abs(b) * gj + std::abs(a) * gr) * uu <= std::abs(det);
+  };
+  auto place2 = [&](int j, int r) {  // moves j to p and r to p + 1
+    symmetricSwap(F, f, p, j, index);
+    if (r == p) r = j;
+    symmetricSwap(F, f, p + 1, r, index);
+  };
+  while (p < nfs) {
+    bool done = false;
+    for (int j = p; j < nfs && !done; ++j) {
+      int partner = -1;
+      const double g = columnMax(j, -1, &partner);
+      const double d = std::abs(at(j, j));
+      if (d > kZero * scale[index[j]] && d >= u * g) {
+        symmetricSwap(F, f, p, j, index);
+        eliminate1(p);
+        p += 1, done = true;
+      } else if (partner >= 0 && accept2(j, partner, u)) {
+        place2(j, partner);
+        eliminate2(p);
+        p += 2, done = true;
+      }
+    }
+    if (done) continue;
+    if (!root) break;  // the rest is delayed to the parent
+    // A root must eliminate everything: the largest diagonal, else the best 2×2, else a zero pivot.
+    int best = -1;
+    double bestValue = 0.0;
+    for (int j = p; j < nfs; ++j) {
+      const double d = std::abs(at(j, j));
+      if (d > kZero * scale[index[j]] && d > bestValue) bestValue = d, best = j;
+    }
+    if (best >= 0) {
+      symmetricSwap(F, f, p, best, index);
+      eliminate1(p);
+      p += 1;
+      continue;
+    }
+    int partner = -1;
+    columnMax(p, -1, &partner);
+    if (partner >= 0 && accept2(p, partner, 0.0)) {
+      place2(p, partner);
+      eliminate2(p);
+      p += 2;
+      continue;
+    }
+    // a zero pivot: its column is (numerically) zero; the solution's component is set to 0
+    for (int i = p; i < f; ++i) at(i, p) = 0.0;
+    for (int i = 0; i < p; ++i) at(p, i) = 0.0;
+    pivot[p] = 0;
+    ++res.zero;
+    p += 1;
+  }
+  res.eliminated = p;
+  // The contribution block: F[nfs:, nfs:] −= L₂₁ D L₂₁ᵀ, L₂₁ = L[nfs:, :k], as one product.
+  const int m = f - nfs, k = p;
+  if (m > 0 && k > 0) {
+    using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+    const Block l21(F + nfs, m, k, Eigen::OuterStride<>(f));
+    Eigen::Map<Eigen::MatrixXd> wd(work, m, k);  // L₂₁ D
+    for (int q = 0; q < k;) {
+      if (pivot[q] == 2) {
+        const double a = at(q, q), b = at(q + 1, q), c = at(q + 1, q + 1);
+        wd.col(q) = a * l21.col(q) + b * l21.col(q + 1);
+        wd.col(q + 1) = b * l21.col(q) + c * l21.col(q + 1);
+        q += 2;
+      } else {
+        wd.col(q) = at(q, q) * l21.col(q);  // (0 for a zero pivot: its column is 0)
+        q += 1;
+      }
+    }
+    if (static_cast<long>(m) * m * k > kProductThreshold) {
+      Block cb(F + static_cast<long>(nfs) * f + nfs, m, m, Eigen::OuterStride<>(f));
+      cb.triangularView<Eigen::Lower>() -= l21 * wd.transpose();
+    } else {  // small: plain loops beat the product's packing
+      for (int c = 0; c < m; ++c) {
+        double* col = F + static_cast<long>(nfs + c) * f + nfs;
+        int q = 0;
+        for (; q + 4 <= k; q += 4) {  // four columns of L per pass over col
+          const double x0 = wd(c, q), x1 = wd(c, q + 1), x2 = wd(c, q + 2), x3 = wd(c, q + 3);
+          const double* l0 = F + static_cast<long>(q) * f + nfs;
+          const double* l1 = l0 + f;
+          const double* l2 = l1 + f;
+          const double* l3 = l2 + f;
+          for (int i = c; i < m; ++i) col[i] -= (l0[i] * x0 + l1[i] * x1) + (l2[i] * x2 + l3[i] * x3);
+        }
+        for (; q < k; ++q) {
+          const double x = wd(c, q);
+          const double* l = F + static_cast<long>(q) * f + nfs;
+          for (int i = c; i < m; ++i) col[i] -= l[i] * x;
+        }
+      }
+    }
+  }
+  return res;
+}
+
+void putLong(int* where, long v) {
+  where[0] = static_cast<int>(v & 0x7fffffff);
+  where[1] = static_cast<int>(v >> 31);
+}
+long getLong(const int* where) { return static_cast<long>(where[0]) | (static_cast<long>(where[1]) << 31); }
+
+}  // namespace
+
+Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* values, double u, double* factor,
+                 long lreals, int* ifactor, long lints) {
+  thread_local Workspace w;
+  const Pattern& P = *pattern;
+  const int n = P.n;
+  Result res;
+  ensure(w.map, n);
+  ensure(w.scale, n);
+  ensure(w.partner, n);
+  ensure(w.bestValue, n);
+  ensure(w.diagonal, n);
+  std::fill(w.map.begin(), w.map.begin() + n, -1);
+  std::fill(w.scale.begin(), w.scale.begin() + n, 0.0);
+  std::fill(w.diagonal.begin(), w.diagonal.begin() + n, 0.0);
+  std::fill(w.partner.begin(), w.partner.begin() + n, -1);
+  std::fill(w.bestValue.begin(), w.bestValue.begin() + n, 0.0);
+  // diagonals, rows' largest entries (the zero-pivot test) and largest off-diagonal entries
+  for (long t = 0; t < P.nz; ++t) {
+    const int i = P.entryRow[t], j = P.entryCol[t];
+    const double v = std::abs(values[t]);
+    w.scale[i] = std::max(w.scale[i], v);
+    w.scale[j] = std::max(w.scale[j], v);
+    if (i == j) {
+      w.diagonal[i] += values[t];
+    } else {
+      w.bestValue[i] = std::max(w.bestValue[i], v), w.bestValue[j] = std::max(w.bestValue[j], v);
+    }
+  }
+  // A weak diagonal (|a_ii| < u max_j |a_ij|: no 1×1 pivot) is paired with its largest free neighbour,
+  // the rows with fewest neighbours first (a slack has one: its multiplier).
+  for (int i : P.byDegree) {
+    if (!(std::abs(w.diagonal[i]) < u * w.bestValue[i]) || w.partner[i] >= 0) continue;
+    int j = -1;
+    double best = -1.0;
+    for (int q = P.ap[i]; q < P.ap[i + 1]; ++q) {
+      const double v = std::abs(values[P.aiEntry[q]]);
+      if (w.partner[P.ai[q]] < 0 && v > best) best = v, j = P.ai[q];
+    }
+    if (j >= 0) w.partner[i] = j, w.partner[j] = i;
+  }
+  const std::shared_ptr<const Symbolic> symbolic = analysisFor(pattern, w.partner);
+  const Symbolic& s = *symbolic;
+  res.fronts = s.nodes;
+  for (int i = 0; i < n; ++i) w.scale[i] = std::max(w.scale[i], 1e-290);
+  w.stack.clear();
+  long stackValues = 0, stackIndices = 0;
+  long realPos = 0, intPos = kHeader + s.nodes;
+  res.reals = 0;
+  res.ints = intPos;
+  bool fits = lints >= intPos;
+  for (int v = 0; v < s.nodes; ++v) {
+    const int nc = s.colStart[v + 1] - s.colStart[v], nr = s.rowStart[v + 1] - s.rowStart[v];
+    const int nchild = s.children[v];
+    const size_t firstChild = w.stack.size() - nchild;
+    int ndel = 0;
+    for (size_t c = firstChild; c < w.stack.size(); ++c) ndel += w.stack[c].delayed;
+    const int nfs = nc + ndel, f = nfs + nr;
+    ensure(w.front, static_cast<size_t>(f) * f);
+    ensure(w.index, f);
+    ensure(w.pivot, f);
+    ensure(w.location, f);
+    double* F = w.front.data();
+    for (int c = 0; c < f; ++c) std::fill(F + static_cast<long>(c) * f + c, F + static_cast<long>(c + 1) * f, 0.0);
+    int* index = w.index.data();
+    int l = 0;
+    for (int q = s.colStart[v]; q < s.colStart[v + 1]; ++q) index[l++] = s.cols[q];
+    for (size_t c = firstChild; c < w.stack.size(); ++c) {
+      for (int q = 0; q < w.stack[c].delayed; ++q) index[l++] = w.stackIndices[w.stack[c].indices + q];
+    }
+    for (int q = s.rowStart[v]; q < s.rowStart[v + 1]; ++q) index[l++] = s.rows[q];
+    for (int q = 0; q < f; ++q) w.map[index[q]] = q;
+    auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
+    for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) {
+      const long t = s.entry[e];
+      const int a = w.map[P.entryRow[t]], b = w.map[P.entryCol[t]];
+      at(std::max(a, b), std::min(a, b)) += values[t];
+    }
+    for (size_t c = firstChild; c < w.stack.size(); ++c) {  // extend-add of the children's Schur complements
+      const Workspace::Block& blk = w.stack[c];
+      const int* ci = &w.stackIndices[blk.indices];
+      const double* cv = &w.stackValues[blk.values];
+      int* loc = w.location.data();
+      bool increasing = true;
+      for (int a = 0; a < blk.m; ++a) {
+        loc[a] = w.map[ci[a]];
+        increasing = increasing && (a == 0 || loc[a] > loc[a - 1]);
+      }
+      for (int a = 0; a < blk.m; ++a) {
+        const double* src = cv + static_cast<long>(a) * blk.m;
+        if (increasing) {  // (no delayed pivots in between: the child's order is the parent's)
+          double* dst = F + static_cast<long>(loc[a]) * f;
+          for (int b = a; b < blk.m; ++b) dst[loc[b]] += src[b];
+        } else {
+          for (int b = a; b < blk.m; ++b) at(std::max(loc[a], loc[b]), std::min(loc[a], loc[b])) += src[b];
+        }
+      }
+    }
+    if (nchild > 0) {
+      stackValues = w.stack[firstChild].values;
+      stackIndices = w.stack[firstChild].indices;
+      w.stack.resize(firstChild);
+    }
+    const bool root = s.parent[v] == -1;
+    ensure(w.product, static_cast<size_t>(f) * f);
+    const FrontResult fr = factorFront(F, f, nfs, root, u, index, w.pivot.data(), w.scale.data(), w.product.data());
+    const int k = fr.eliminated;
+    res.negative += fr.negative;
+    res.zero += fr.zero;
+    res.delayed += nfs - k;
+    res.maxFront = std::max(res.maxFront, f);
+    // store L's columns and the node's record
+    const long needReals = static_cast<long>(f) * k, needInts = kNodeHeader + f + k;
+    if (fits && realPos + needReals <= lreals && intPos + needInts <= lints) {
+      std::memcpy(factor + realPos, F, sizeof(double) * needReals);
+      ifactor[kHeader + v] = static_cast<int>(intPos);
+      int* node = ifactor + intPos;
+      node[0] = f, node[1] = k;
+      putLong(node + 2, realPos);
+      std::memcpy(node + kNodeHeader, index, sizeof(int) * f);
+      std::memcpy(node + kNodeHeader + f, w.pivot.data(), sizeof(int) * k);
+    } else {
+      fits = false;
+    }
+    realPos += needReals, intPos += needInts;
+    // push the Schur complement (with the delayed columns first)
+    const int m = f - k;
+    if (!root && m > 0) {
+      ensure(w.stackValues, static_cast<size_t>(stackValues + static_cast<long>(m) * m));
+      ensure(w.stackIndices, static_cast<size_t>(stackIndices + m));
+      double* dst = &w.stackValues[stackValues];
+      for (int b = 0; b < m; ++b) {
+        for (int a = b; a < m; ++a) dst[static_cast<long>(b) * m + a] = at(k + a, k + b);
+      }
+      std::memcpy(&w.stackIndices[stackIndices], index + k, sizeof(int) * m);
+      w.stack.push_back({stackValues, stackIndices, m, nfs - k});
+      stackValues += static_cast<long>(m) * m, stackIndices += m;
+    } else if (!root) {
+      w.stack.push_back({stackValues, stackIndices, 0, 0});
+    }
+    for (int q = 0; q < f; ++q) w.map[index[q]] = -1;
+  }
+  res.reals = realPos;
+  res.ints = intPos;
+  res.stored = fits;
+  if (fits) {
+    ifactor[0] = kMagic, ifactor[1] = n, ifactor[2] = s.nodes, ifactor[3] = res.zero;
+  }
+  return res;
+}
+
+bool solve(const double* factor, const int* ifactor, double* x, double* w) {
+  if (ifactor[0] != kMagic) return false;
+  const int nodes = ifactor[2];
+  for (int v = 0; v < nodes; ++v) {  // forward: L y = b, then D z = y, node by node
+    const int* node = ifactor + ifactor[kHeader + v];
+    const int f = node[0], k = node[1];
+    const double* L = factor + getLong(node + 2);
+    const int* index = node + kNodeHeader;
+    const int* pivot = index + f;
+    for (int q = 0; q < f; ++q) w[q] = x[index[q]];
+    for (int p = 0; p < k;) {
+      const double* l0 = L + static_cast<long>(p) * f;
+      if (pivot[p] == 2) {
+        const double* l1 = l0 + f;
+        const double y0 = w[p], y1 = w[p + 1];
+        for (int i = p + 2; i < f; ++i) w[i] -= l0[i] * y0 + l1[i] * y1;
+        const double a = l0[p], b = l0[p + 1], c = l1[p + 1], det = a * c - b * b;
+        w[p] = (c * y0 - b * y1) / det;
+        w[p + 1] = (a * y1 - b * y0) / det;
+        p += 2;
+      } else {
+        const double y = w[p];
+        for (int i = p + 1; i < f; ++i) w[i] -= l0[i] * y;
+        w[p] = pivot[p] == 1 ? y / l0[p] : 0.0;
+        p += 1;
+      }
+    }
+    for (int q = 0; q < f; ++q) x[index[q]] = w[q];
+  }
+  for (int v = nodes - 1; v >= 0; --v) {  // backward: Lᵀ x = z
+    const int* node = ifactor + ifactor[kHeader + v];
+    const int f = node[0], k = node[1];
+    const double* L = factor + getLong(node + 2);
+    const int* index = node + kNodeHeader;
+    const int* pivot = index + f;
+    for (int q = 0; q < f; ++q) w[q] = x[index[q]];
+    for (int p = k - 1; p >= 0; --p) {
+      const double* l = L + static_cast<long>(p) * f;
+      const int from = pivot[p] == 2 ? p + 2 : p + 1;  // (p + 1, p) of a 2×2 block is D's
+      if (pivot[p] != 0 && from < f) {
+        w[p] -= Eigen::Map<const Eigen::VectorXd>(l + from, f - from).dot(Eigen::Map<const Eigen::VectorXd>(w + from, f - from));
+      }
+    }
+    for (int q = 0; q < k; ++q) x[index[q]] = w[q];
+  }
+  return true;
+}
+
+}  // namespace ocp::ldlt
+
+namespace ocp {
+
+SparseLdlt::SparseLdlt() = default;
+SparseLdlt::~SparseLdlt() = default;
+
+void SparseLdlt::analyse(int n, const std::vector<int>& rows, const std::vector<int>& cols) {
+  if (rows.size() != cols.size()) throw std::invalid_argument("sparse LDLT: rows and cols differ in length");
+  pattern_ = ldlt::patternOf(n, static_cast<long>(rows.size()), rows.data(), cols.data(), 0);
+  const auto plain = ldlt::plainAnalysis(pattern_);
+  reals_.assign(plain->reals, 0.0);
+  ints_.assign(plain->ints, 0);
+}
+
+bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) {
+  if (!pattern_) throw std::logic_error("sparse LDLT: factorize before analyse");
+  if (static_cast<long>(values.size()) != pattern_->nz) {
+    throw std::invalid_argument("sparse LDLT: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(pattern_->nz) + " entries");
+  }
+  if (!(threshold > 0.0 && threshold <= 0.5)) {
+    throw std::invalid_argument("sparse LDLT: threshold " + std::to_string(threshold) + " outside (0, 0.5]");
+  }
+  for (;;) {
+    const ldlt::Result r = ldlt::factorize(pattern_, values.data(), threshold, reals_.data(),
+                                           static_cast<long>(reals_.size()), ints_.data(), static_cast<long>(ints_.size()));
+    if (!r.stored) {  // delayed pivots made the factor larger than the analysis said
+      reals_.resize(r.reals), ints_.resize(r.ints);
+      continue;
+    }
+    negative_ = r.negative, rank_ = pattern_->n - r.zero, delayed_ = r.delayed, fronts_ = r.fronts;
+    factorEntries_ = r.reals;
+    work_.resize(r.maxFront);
+    return r.zero == 0;
+  }
+}
+
+void SparseLdlt::solve(double* rhs) const {
+  if (!ldlt::solve(reals_.data(), ints_.data(), rhs, work_.data())) throw std::logic_error("sparse LDLT: solve before factorize");
+}
+
+}  // namespace ocp

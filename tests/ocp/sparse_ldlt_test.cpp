@@ -1,0 +1,201 @@
+// Our sparse LDLT against a dense eigen-decomposition: inertia, rank and solution on random sparse
+// symmetric indefinite, KKT-shaped, zero-diagonal, singular and nearly singular matrices.
+#include "ocp/sparse_ldlt.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+namespace {
+
+struct Triplets {
+  int n = 0;
+  std::vector<int> rows, cols;
+  std::vector<double> values;
+  void add(int i, int j, double v) { rows.push_back(i), cols.push_back(j), values.push_back(v); }
+  Eigen::MatrixXd dense() const {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+    for (size_t t = 0; t < rows.size(); ++t) {
+      a(rows[t], cols[t]) += values[t];
+      if (rows[t] != cols[t]) a(cols[t], rows[t]) += values[t];
+    }
+    return a;
+  }
+};
+
+struct Inertia {
+  int positive = 0, negative = 0, zero = 0;
+};
+
+Inertia eigenInertia(const Eigen::MatrixXd& a, double relTol = 1e-10) {
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues();
+  const double tol = relTol * ev.cwiseAbs().maxCoeff();
+  Inertia in;
+  for (int i = 0; i < ev.size(); ++i) (ev[i] > tol ? in.positive : ev[i] < -tol ? in.negative : in.zero) += 1;
+  return in;
+}
+
+// Factorises, compares the inertia with the eigenvalues' and the solution with a dense solve.
+// Eigenvalues below eigenTol of the largest count as zero.
+void expectMatchesDense(const Triplets& t, const char* what, double threshold = 0.01, double eigenTol = 1e-10) {
+  SCOPED_TRACE(what);
+  ocp::SparseLdlt ldlt;
+  ldlt.analyse(t.n, t.rows, t.cols);
+  const bool regular = ldlt.factorize(t.values, threshold);
+  const Eigen::MatrixXd a = t.dense();
+  const Inertia in = eigenInertia(a, eigenTol);
+  EXPECT_EQ(ldlt.rank(), t.n - in.zero);
+  EXPECT_EQ(regular, in.zero == 0);
+  EXPECT_EQ(ldlt.negativeEigenvalues(), in.negative);
+  if (in.zero > 0) return;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd b(t.n);
+  for (int i = 0; i < t.n; ++i) b[i] = normal(rng);
+  Eigen::VectorXd x = b;
+  ldlt.solve(x.data());
+  const Eigen::VectorXd xDense = a.fullPivLu().solve(b);
+  EXPECT_LT((a * x - b).norm(), 1e-9 * (a.norm() * x.norm() + b.norm()));
+  EXPECT_LT((x - xDense).norm(), 1e-8 * xDense.norm() * std::max(1.0, a.norm() * a.inverse().norm() * 1e-6));
+}
+
+Triplets randomSymmetric(int n, double density, double zeroDiagonalShare, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0), coin(0.0, 1.0);
+  Triplets t;
+  t.n = n;
+  for (int i = 0; i < n; ++i) {
+    if (coin(rng) >= zeroDiagonalShare) t.add(i, i, uniform(rng));
+    for (int j = 0; j < i; ++j) {
+      if (coin(rng) < density) (coin(rng) < 0.5 ? t.add(i, j, uniform(rng)) : t.add(j, i, uniform(rng)));
+    }
+  }
+  return t;
+}
+
+// [H Jᵀ; J −δ I]: H positive semi-definite with zero rows (states without cost), J nc × nx.
+// The last `dependentRows` rows copy earlier ones, their first coefficient perturbed by `perturbation`.
+Triplets kkt(int nx, int nc, double delta, unsigned seed, int dependentRows = 0, double perturbation = 0.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0), coin(0.0, 1.0);
+  Triplets t;
+  t.n = nx + nc;
+  for (int i = 0; i < nx; ++i) {
+    if (i % 3 != 0) t.add(i, i, 1.0 + coin(rng));  // every third variable has no curvature
+    if (i > 0 && coin(rng) < 0.3) t.add(i, i - 1, 0.1 * uniform(rng));
+  }
+  std::vector<std::vector<std::pair<int, double>>> jac(nc);
+  for (int r = 0; r < nc; ++r) {
+    if (r >= nc - dependentRows) {  // a copy of row r − (nc − dependentRows): a rank-deficient Jacobian
+      jac[r] = jac[r - (nc - dependentRows)];
+      jac[r].front().second += perturbation;
+    } else {
+      for (int c = 0; c < nx; ++c) {
+        if (c == r % nx || coin(rng) < 0.08) jac[r].push_back({c, uniform(rng) + (c == r % nx ? 2.0 : 0.0)});
+      }
+    }
+    for (auto [c, v] : jac[r]) t.add(nx + r, c, v);
+    if (delta != 0.0) t.add(nx + r, nx + r, -delta);
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(SparseLdlt, RandomSparseIndefiniteMatchesEigenvalues) {
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const int n = 20 + static_cast<int>(seed) * 9;
+    expectMatchesDense(randomSymmetric(n, 4.0 / n, 0.3, seed), ("random n=" + std::to_string(n)).c_str());
+  }
+}
+
+TEST(SparseLdlt, ZeroDiagonalNeeds2x2Pivots) {
+  // [0 B; Bᵀ 0] with B square and regular: every diagonal entry is zero, inertia (m, m)
+  Triplets t;
+  const int m = 40;
+  t.n = 2 * m;
+  for (int i = 0; i < m; ++i) {
+    t.add(m + i, i, 1.0 + 0.1 * i);
+    if (i + 1 < m) t.add(m + i, i + 1, 0.5);
+  }
+  expectMatchesDense(t, "zero diagonal");
+  ocp::SparseLdlt ldlt;
+  ldlt.analyse(t.n, t.rows, t.cols);
+  ASSERT_TRUE(ldlt.factorize(t.values));
+  EXPECT_EQ(ldlt.negativeEigenvalues(), m);
+}
+
+TEST(SparseLdlt, KktShapedMatricesMatchEigenvalues) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    expectMatchesDense(kkt(60 + 5 * seed, 30 + 2 * seed, 0.0, seed), "kkt delta=0");
+    expectMatchesDense(kkt(60, 40, 1e-8, seed), "kkt delta=1e-8");
+  }
+  // the pivot threshold Ipopt may raise (ma27_pivtol up to ma27_pivtolmax)
+  expectMatchesDense(kkt(80, 50, 0.0, 99), "kkt u=0.5", 0.5);
+  expectMatchesDense(kkt(80, 50, 0.0, 98), "kkt u=1e-8", 1e-8);
+}
+
+TEST(SparseLdlt, SingularMatricesReportTheirRank) {
+  // a rank-deficient Jacobian without regularisation: two zero eigenvalues
+  expectMatchesDense(kkt(50, 30, 0.0, 3, 2), "kkt with dependent rows");
+  // an empty row and column
+  Triplets t = randomSymmetric(30, 0.15, 0.0, 5);
+  Triplets cut;
+  cut.n = t.n;
+  for (size_t q = 0; q < t.rows.size(); ++q) {
+    if (t.rows[q] != 7 && t.cols[q] != 7) cut.add(t.rows[q], t.cols[q], t.values[q]);
+  }
+  expectMatchesDense(cut, "empty row");
+  ocp::SparseLdlt ldlt;
+  ldlt.analyse(cut.n, cut.rows, cut.cols);
+  EXPECT_FALSE(ldlt.factorize(cut.values));
+  EXPECT_EQ(ldlt.rank(), cut.n - 1);
+}
+
+TEST(SparseLdlt, NearlySingularMatricesKeepTheirInertia) {
+  // two nearly parallel constraint rows: an eigenvalue far below the others, still regular
+  for (const double eps : {1e-4, 1e-6}) {
+    const Triplets t = kkt(40, 20, 0.0, 11, 1, eps);
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(t.dense()).eigenvalues();
+    const double smallest = ev.cwiseAbs().minCoeff() / ev.cwiseAbs().maxCoeff();
+    ASSERT_LT(smallest, 1e-7);  // (it is nearly singular)
+    expectMatchesDense(t, ("nearly singular, eps=" + std::to_string(eps)).c_str(), 0.01, 0.1 * smallest);
+  }
+}
+
+TEST(SparseLdlt, DuplicatesAndBothTrianglesAreSummed) {
+  Triplets t;
+  t.n = 3;
+  t.add(0, 0, 1.0), t.add(0, 0, 1.0);        // a₀₀ = 2
+  t.add(1, 0, 0.5), t.add(0, 1, 0.5);        // a₁₀ = 1
+  t.add(1, 1, -3.0), t.add(2, 2, 4.0), t.add(2, 1, 1.0);
+  expectMatchesDense(t, "duplicates");
+}
+
+TEST(SparseLdlt, RefactorisationWithNewValuesAndRepeatedAnalysis) {
+  const Triplets a = kkt(70, 40, 0.0, 21);
+  ocp::SparseLdlt ldlt;
+  ldlt.analyse(a.n, a.rows, a.cols);
+  for (int round = 0; round < 3; ++round) {
+    Triplets b = a;
+    for (double& v : b.values) v *= 1.0 + 0.3 * round;
+    ldlt.analyse(b.n, b.rows, b.cols);  // the same pattern: the cached analysis
+    ASSERT_TRUE(ldlt.factorize(b.values));
+    EXPECT_EQ(ldlt.negativeEigenvalues(), eigenInertia(b.dense()).negative);
+  }
+}
+
+TEST(SparseLdlt, BadInputIsAnErrorNamingIt) {
+  ocp::SparseLdlt ldlt;
+  try {
+    ldlt.analyse(3, {0, 5}, {0, 1});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("entry 1 at (5, 1) is outside the order 3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ldlt.analyse(0, {}, {}), std::invalid_argument);
+  ldlt.analyse(2, {0, 1}, {0, 1});
+  EXPECT_THROW(ldlt.factorize({1.0}), std::invalid_argument);
+  EXPECT_THROW(ldlt.factorize({1.0, 2.0}, 0.0), std::invalid_argument);
+}
