@@ -3,8 +3,8 @@ deadline: 0.015          # s per warm-started update (the MPC period is 0.02 s);
                          #   iteration budget from time_model; wall clock (real-time runs): a time limit
 cold_deadline: 0.1       # s for a cold start (first update, after a failure): it seeds the warm starts
 time_model:              # declared compute time of an update, setup + per_iteration × iterations (s)
-  setup: 2.5e-3          #   (footstep MPC in the closed loop, Xeon 2.6 GHz, one core: MUMPS analysis,
-  per_iteration: 2.4e-3  #   evaluations; then each iteration)
+  setup: 1.0e-3          #   (footstep MPC in the closed loop with ldlt, Xeon 2.6 GHz, one core: medians
+  per_iteration: 0.9e-3  #   3.6 / 4.8 / 5.4 ms at 3 / 4 / 5 iterations; MUMPS: 2.0e-3 + 2.3e-3 per iteration)
 constraints: elastic     # elastic: kinematic rows with ℓ1 slacks (least violation when infeasible) | hard
 elastic_weight: 1.0e4    # ρ of the slacks, per m² (above the rows' multipliers: exact when feasible)
 warm_start: true         # start from the previous solution shifted one node, primal and dual

@@ -176,14 +176,15 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
   OcpConfig config;
   config.kinematicLimit = 0.1;  // unreachable: the hard form is infeasible (above)
   const CentroidalFormulation f(config, soloConstants(), Variant::Footsteps);
-  IpoptSettings s;  // elastic, default deadlines: 5 iterations warm, 40 cold on the model clock
+  IpoptSettings s;  // elastic, default deadlines: iteration budgets on the model clock
+  const int warmBudget = s.timeModel.iterationsWithin(s.deadline), coldBudget = s.timeModel.iterationsWithin(s.coldDeadline);
   IpoptMpc mpc(f, s);
   const MpcSolution& sol = mpc.update(standingInput({}), gait);
   const double violation = kinematicViolation(f, sol);
   std::printf("kinematic limit 0.1 m, elastic: status '%s' after %d iterations, violation %.4f m², friction %.2e N\n",
               sol.status, sol.iterations, violation, frictionViolation(f, sol));
   ASSERT_TRUE(sol.ok) << sol.status;
-  EXPECT_LE(sol.iterations, 40);          // within the cold budget (iterations, not time)
+  EXPECT_LE(sol.iterations, coldBudget);  // within the cold budget (iterations, not time)
   EXPECT_GT(violation, 1e-3);             // it is reported, not hidden
   EXPECT_LE(frictionViolation(f, sol), 1e-6);  // the pyramid stays exact
   // least violation: a 100× heavier slack weight barely changes it (the ℓ1 penalty is exact already)
@@ -193,7 +194,7 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
   const MpcSolution& sol2 = mpc2.update(standingInput({}), gait);
   ASSERT_TRUE(sol2.ok) << sol2.status;
   EXPECT_NEAR(kinematicViolation(f, sol2), violation, 0.01 * violation);
-  // the next (warm) updates end within their 5-iteration budget, never "infeasible"; each continues from
+  // the next (warm) updates end within their iteration budget, never "infeasible"; each continues from
   // the last. Without a deadline they converge to the same least violation, but a warm start helps
   // little on this degenerate problem (the iterations are printed), so with one they stop at the
   // deadline and the DDP plan stands in.
@@ -209,7 +210,7 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
     const MpcSolution& u = free.update(standingInput({}), g);
     std::printf("  warm %d: %s after %d iterations (violation %.4f m²); without a deadline %s after %d (%.4f m²)\n", k,
                 w.status, w.iterations, kinematicViolation(f, w), u.status, u.iterations, kinematicViolation(f, u));
-    EXPECT_LE(w.iterations, 5) << k;
+    EXPECT_LE(w.iterations, warmBudget) << k;
     EXPECT_TRUE(w.ok || std::string(w.status) == "deadline") << k << ": " << w.status;
     ASSERT_TRUE(u.ok) << k << ": " << u.status;
     EXPECT_NEAR(kinematicViolation(f, u), violation, 0.01 * violation) << k;

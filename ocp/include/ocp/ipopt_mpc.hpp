@@ -26,7 +26,7 @@ struct IpoptSettings {
   double coldDeadline = 0.1;
   /// Declared compute time of an update: the footstep MPC's measured cost in the closed loop on the reference machine
   /// (setup: the function evaluations and the first factorisation; then each iteration).
-  SolveTimeModel timeModel{2.5e-3, 2.4e-3};
+  SolveTimeModel timeModel{1.0e-3, 0.9e-3};
   /// "elastic" (the MPC default): every kinematic row ‖sh − r‖² ≤ d_lim² gets a slack s ≥ 0 with
   /// elastic_weight × s in the objective, so that a limit the data make unreachable (a foot in stance
   /// too far from where the base can be) gives the least-violating plan instead of "infeasible", and the
