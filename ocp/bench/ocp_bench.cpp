@@ -3,6 +3,8 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <map>
+#include <string>
 #include <cmath>
 #include <memory>
 
@@ -156,6 +158,50 @@ BENCHMARK(BM_IpoptMpcUpdate)
     ->ArgNames({"variant", "warm", "solver"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// Updates no plan can satisfy (issue 12): the footstep MPC with a kinematic limit of 0.1 m (the feet
+// are ~0.2 m below the shoulders) on the recorded inputs of the nominal closed loop, 100 updates.
+// Before (arg 0): hard constraints, MUMPS, its time model then (2.5 ms + 2.4 ms per iteration: 5 warm
+// iterations, 40 cold), a failed update never warm-started from. After (arg 1): elastic rows, ours, the
+// deadlines at the controller's 20 ms budget (wbc's primarySettings). Counters: wall time per update.
+void BM_InfeasibleUpdate(benchmark::State& st) {
+  const bool after = st.range(0) == 1;
+  const Recording rec = record(Variant::Footsteps, 24, true);
+  OcpConfig config;
+  config.kinematicLimit = 0.1;
+  const CentroidalFormulation f(config, constants(), Variant::Footsteps);
+  IpoptSettings s;
+  if (after) {
+    s.coldDeadline = 0.02;
+  } else {
+    s.constraints = "hard";
+    s.options["linear_solver"] = "mumps";
+    s.timeModel = {2.5e-3, 2.4e-3};
+  }
+  IpoptMpc mpc(f, s);
+  ReplayStats r;
+  std::map<std::string, int> statuses;
+  for (auto _ : st) {
+    GaitSchedule gait(GaitType::Trot);
+    mpc.reset();
+    for (int k = 0; k < 100; ++k, gait.roll()) {
+      const MpcSolution& sol = mpc.update(rec.inputs[k], gait);
+      r.seconds.push_back(sol.solveSeconds);
+      r.iterations += sol.iterations;
+      r.failures += !sol.ok;
+      ++r.updates;
+      ++statuses[sol.status];
+    }
+  }
+  st.counters["median_ms"] = 1e3 * percentile(r.seconds, 0.5);
+  st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
+  st.counters["iterations"] = r.iterations / r.updates;
+  st.counters["plans"] = r.updates - r.failures;
+  std::string label = after ? "elastic, ldlt, cold deadline 20 ms:" : "hard, mumps, its time model then:";
+  for (const auto& [name, count] : statuses) label += " " + name + " " + std::to_string(count);
+  st.SetLabel(label);
+}
+BENCHMARK(BM_InfeasibleUpdate)->Arg(0)->Arg(1)->ArgName("after")->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Offline planning: a profile of N nodes (accelerating to 0.5 m/s and turning) solved once, cold, every
 // foothold free; N = 500 is the 10 s forward scenario itself.

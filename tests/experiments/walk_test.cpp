@@ -315,6 +315,33 @@ WalkConfig custom(std::vector<ocp::VelocityProfile::Knot> knots) {
 
 }  // namespace
 
+// 1.2 m/s (27 of 600 Ipopt updates failed outright before the elastic rows, the budgets and our
+// solver): Ipopt plans nearly every update, and no primary solve runs past mpc_budget on the model clock.
+TEST(ClosedLoop, AtOnePointTwoMetresPerSecondIpoptPlansNearlyEveryUpdateWithinItsBudget) {
+  WalkConfig config = custom({{0.0, 0.0, 0.0, 0.0}, {3.0, 1.2, 0.0, 0.0}, {8.0, 1.2, 0.0, 0.0}, {10.0, 0.0, 0.0, 0.0}});
+  config.controller.solver = "ipopt";
+  const WalkSummary s = walk(config, "fast-ipopt");
+  EXPECT_FALSE(s.fell) << s.dampingReason;
+  EXPECT_LE(s.stats.primaryFailures, s.stats.mpcUpdates / 100);
+  std::ifstream log(runFolder("fast-ipopt") + "/mpc.csv");
+  std::string line;
+  std::getline(log, line);
+  ASSERT_EQ(line.rfind("t,available_t,source,primary_status,primary_ok,late,injected,iterations,primary_model_s,", 0), 0u);
+  int rows = 0;
+  double longest = 0.0;
+  while (std::getline(log, line)) {
+    std::stringstream cells(line);
+    std::string cell;
+    for (int c = 0; c <= 8; ++c) std::getline(cells, cell, ',');
+    longest = std::max(longest, std::stod(cell));
+    ++rows;
+  }
+  EXPECT_EQ(rows, s.stats.mpcUpdates);
+  EXPECT_LE(longest, config.controller.mpcBudget);
+  std::printf("1.2 m/s with Ipopt: %d of %d updates without an Ipopt plan; longest modelled primary solve %.4f s\n",
+              s.stats.primaryFailures, s.stats.mpcUpdates, longest);
+}
+
 // A simulated run depends on its config and seeds only: solve times come from the declared
 // time_model, so two runs at once (each loading the machine for the other) write the same bytes.
 TEST(Determinism, TwoRunsOfTheSameWalkAtOnceWriteIdenticalTimeSeries) {

@@ -217,6 +217,30 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
   }
 }
 
+TEST(IpoptMpc, ElasticModePlansTheUnreachableSidewaysReference) {
+  // 2 m/s sideways from rest with heuristic footholds: out of reach under the kinematic limit, so the
+  // hard form is infeasible; the elastic one plans it, with its violation, in a bounded cold solve
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Nonlinear);
+  const GaitSchedule gait(GaitType::Trot);
+  const MpcInput in = standingInput({0.0, 2.0, 0.0});
+  IpoptSettings hard = precise();
+  hard.constraints = "hard";
+  hard.coldDeadline = 0.0;  // (no deadline: let it prove infeasibility)
+  IpoptMpc h(f, hard);
+  const MpcSolution& a = h.update(in, gait);
+  IpoptSettings elastic;  // the MPC's defaults: on the model clock, the cold budget in iterations
+  IpoptMpc e(f, elastic);
+  const MpcSolution& b = e.update(in, gait);
+  std::printf("2 m/s sideways, heuristic footholds: hard '%s' after %d iterations; elastic '%s' after %d, kinematic "
+              "violation %.4f m², friction %.1e N\n", a.status, a.iterations, b.status, b.iterations,
+              kinematicViolation(f, b), frictionViolation(f, b));
+  EXPECT_STREQ(a.status, "infeasible");
+  ASSERT_TRUE(b.ok) << b.status;
+  EXPECT_LE(b.iterations, elastic.timeModel.iterationsWithin(elastic.coldDeadline));
+  EXPECT_GT(kinematicViolation(f, b), 1e-4);  // reported, not hidden
+  EXPECT_LE(frictionViolation(f, b), 1e-6);   // the pyramid stays exact
+}
+
 TEST(IpoptMpc, ElasticModeEqualsTheHardPlanWhereThatIsFeasible) {
   // 1 m/s sideways (nonlinear): the friction cone binds; the kinematic rows are near but feasible
   for (auto [variant, vy] : {std::pair{Variant::Nonlinear, 1.0}, std::pair{Variant::Footsteps, 2.0}}) {

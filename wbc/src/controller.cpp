@@ -76,6 +76,15 @@ bool finite(const robot::SensorData& s) {
          s.imuOrientation.coeffs().allFinite();
 }
 
+// The primary's deadlines capped at mpc_budget: a solve is never waited for (sync) or run (thread) past
+// the time after which its plan would be rejected as late; a cold start that needs longer continues
+// from its stopped iterate at the next update.
+ocp::IpoptSettings primarySettings(const ControllerConfig& c) {
+  ocp::IpoptSettings s = c.ipopt;
+  for (double* d : {&s.deadline, &s.coldDeadline}) *d = *d > 0.0 ? std::min(*d, c.mpcBudget) : c.mpcBudget;
+  return s;
+}
+
 }  // namespace
 
 struct Controller::Impl {
@@ -102,7 +111,7 @@ struct Controller::Impl {
     holdTicks = static_cast<long>(std::lround(c.hold / dtControl));
     wallClock = clock == ocp::SolveClock::Wall;
     if (c.solver == "ipopt") {
-      primary = std::make_unique<ocp::IpoptMpc>(formulation, c.ipopt, clock);
+      primary = std::make_unique<ocp::IpoptMpc>(formulation, primarySettings(c), clock);
       if (c.fallback) backup = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
     } else {
       primary = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
