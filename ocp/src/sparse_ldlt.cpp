@@ -765,15 +765,27 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   return res;
 }
 
+namespace {
+// A node's record in a stored factor: front size f, k pivots, L's columns, the front's variables,
+// the pivot codes.
+struct StoredNode {
+  int f, k;
+  const double* L;
+  const int* index;
+  const int* pivot;
+};
+StoredNode storedNode(const double* factor, const int* ifactor, int v) {
+  const int* node = ifactor + ifactor[kHeader + v];
+  const int* index = node + kNodeHeader;
+  return {node[0], node[1], factor + getLong(node + 2), index, index + node[0]};
+}
+}  // namespace
+
 bool solve(const double* factor, const int* ifactor, double* x, double* w) {
   if (ifactor[0] != kMagic) return false;
   const int nodes = ifactor[2];
   for (int v = 0; v < nodes; ++v) {  // forward: L y = b, then D z = y, node by node
-    const int* node = ifactor + ifactor[kHeader + v];
-    const int f = node[0], k = node[1];
-    const double* L = factor + getLong(node + 2);
-    const int* index = node + kNodeHeader;
-    const int* pivot = index + f;
+    const auto [f, k, L, index, pivot] = storedNode(factor, ifactor, v);
     for (int q = 0; q < f; ++q) w[q] = x[index[q]];
     for (int p = 0; p < k;) {
       const double* l0 = L + static_cast<long>(p) * f;
@@ -795,11 +807,7 @@ bool solve(const double* factor, const int* ifactor, double* x, double* w) {
     for (int q = 0; q < f; ++q) x[index[q]] = w[q];
   }
   for (int v = nodes - 1; v >= 0; --v) {  // backward: Lᵀ x = z
-    const int* node = ifactor + ifactor[kHeader + v];
-    const int f = node[0], k = node[1];
-    const double* L = factor + getLong(node + 2);
-    const int* index = node + kNodeHeader;
-    const int* pivot = index + f;
+    const auto [f, k, L, index, pivot] = storedNode(factor, ifactor, v);
     for (int q = 0; q < f; ++q) w[q] = x[index[q]];
     for (int p = k - 1; p >= 0; --p) {
       const double* l = L + static_cast<long>(p) * f;

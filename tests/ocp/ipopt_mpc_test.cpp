@@ -380,18 +380,6 @@ TEST(IpoptMpc, ConcurrentSolvesWithOurSolverRunUnlockedAndGiveTheSequentialPlans
   }
 }
 
-TEST(IpoptMpc, AnUnknownLinearSolverIsNamed) {
-  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Linear);
-  IpoptSettings s;
-  s.options["linear_solver"] = "ma57";
-  try {
-    IpoptMpc mpc(f, s);
-    FAIL() << "accepted";
-  } catch (const robot::config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("options.linear_solver"), std::string::npos) << e.what();
-  }
-}
-
 TEST(IpoptMpc, AnOptionIpoptRejectsIsNamed) {
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Linear);
   IpoptSettings s;
@@ -405,6 +393,14 @@ TEST(IpoptMpc, AnOptionIpoptRejectsIsNamed) {
   s.options.erase("tolerance");
   s.options["mu_strategy"] = "sideways";
   EXPECT_THROW(IpoptMpc(f, s), robot::config::ConfigError);
+  s.options.erase("mu_strategy");
+  s.options["linear_solver"] = "ma57";  // (ours or MUMPS only)
+  try {
+    IpoptMpc mpc(f, s);
+    FAIL() << "an unknown linear solver was accepted";
+  } catch (const robot::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("options.linear_solver"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
