@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <string>
 #include <cmath>
@@ -65,7 +66,8 @@ struct ReplayStats {
 
 // Replays `count` recorded updates (all by default); the first update of a warm-started run is cold and
 // is left out of the times when `skipFirst`.
-void replay(CentroidalMpc& mpc, const Recording& rec, ReplayStats& stats, int count = -1, bool skipFirst = false) {
+void replay(CentroidalMpc& mpc, const Recording& rec, ReplayStats& stats, int count = -1, bool skipFirst = false,
+            const std::function<void()>& afterEach = {}) {
   GaitSchedule gait(GaitType::Trot);
   mpc.reset();
   const int n = count < 0 ? static_cast<int>(rec.inputs.size()) : count;
@@ -75,6 +77,7 @@ void replay(CentroidalMpc& mpc, const Recording& rec, ReplayStats& stats, int co
     stats.iterations += s.iterations;
     stats.failures += !s.ok;
     ++stats.updates;
+    if (afterEach && (k > 0 || !skipFirst)) afterEach();
     gait.roll();
   }
 }
@@ -146,7 +149,18 @@ void BM_IpoptMpcUpdate(benchmark::State& st) {
   settings.options["linear_solver"] = solverName(st.range(2));
   IpoptMpc mpc(f, settings);
   ReplayStats r;
-  for (auto _ : st) replay(mpc, rec, r, warm ? -1 : 100, warm);  // cold solves: the first 2 s
+  IpoptMpc::Timing share;  // Ipopt's timers summed over the replay, as shares of its total
+  for (auto _ : st) {
+    replay(mpc, rec, r, warm ? -1 : 100, warm, [&] {
+      const IpoptMpc::Timing t = mpc.lastTiming();
+      share.total += t.total, share.kkt += t.kkt, share.analysis += t.analysis;
+      share.factorisation += t.factorisation, share.backsolve += t.backsolve;
+    });
+  }
+  st.counters["kkt_share"] = share.kkt / share.total;
+  st.counters["factor_share"] = share.factorisation / share.total;
+  st.counters["analysis_share"] = share.analysis / share.total;
+  st.counters["backsolve_share"] = share.backsolve / share.total;
   st.counters["median_ms"] = 1e3 * percentile(r.seconds, 0.5);
   st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
   st.counters["iterations"] = r.iterations / r.updates;

@@ -1,6 +1,8 @@
 #include "ocp/ipopt_mpc.hpp"
 
 #include <coin/IpIpoptApplication.hpp>
+#include <coin/IpIpoptData.hpp>
+#include <coin/IpTimingStatistics.hpp>
 
 #include <unistd.h>
 
@@ -172,6 +174,15 @@ IpoptMpc::~IpoptMpc() = default;
 void IpoptMpc::reset() { impl_->prev.valid = false; }
 
 double IpoptMpc::lastMu() const { return impl_->nlp->finalMu; }
+
+IpoptMpc::Timing IpoptMpc::lastTiming() const {
+  const Ipopt::SmartPtr<Ipopt::IpoptData> data = impl_->app->IpoptDataObject();
+  if (!Ipopt::IsValid(data)) return {};
+  Ipopt::TimingStatistics& t = data->TimingStats();
+  return {t.OverallAlgorithm().TotalWallclockTime(), t.StdAugSystemSolverMultiSolve().TotalWallclockTime(),
+          t.LinearSystemSymbolicFactorization().TotalWallclockTime(), t.LinearSystemFactorization().TotalWallclockTime(),
+          t.LinearSystemBackSolve().TotalWallclockTime()};
+}
 
 const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& gait) {
   Impl& m = *impl_;

@@ -71,6 +71,7 @@ class ThreadCache {
 
 thread_local ThreadCache<Pattern> patterns;
 thread_local ThreadCache<Symbolic> analyses;
+thread_local long analysisCount = 0;
 
 std::shared_ptr<const Pattern> buildPattern(int n, long nz, const int* irn, const int* jcn, int base, std::uint64_t hash) {
   if (n <= 0) throw std::invalid_argument("sparse LDLT: order n = " + std::to_string(n) + " must be positive");
@@ -395,6 +396,7 @@ std::shared_ptr<const Symbolic> analysisFor(const std::shared_ptr<const Pattern>
   auto found = analyses.find([&](const Symbolic& s) { return s.pattern == p && s.pairing == pairing; });
   if (found) return found;
   auto s = analyse(p, partner, pairing);
+  ++analysisCount;
   analyses.insert(s);
   return s;
 }
@@ -464,26 +466,26 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
     return g;
   };
   auto eliminate1 = [&](int q) {
-    const double d = at(q, q);
+    const double d = at(q, q), inv = 1.0 / d;
     const double* lc = &at(0, q);
     for (int c = q + 1; c < nfs; ++c) {  // (the columns beyond nfs: one product at the end)
-      const double w = at(c, q) / d;
+      const double w = at(c, q) * inv;
       if (w == 0.0) continue;
       double* col = &at(0, c);
       for (int i = c; i < f; ++i) col[i] -= w * lc[i];
     }
     double* l = &at(0, q);
-    for (int i = q + 1; i < f; ++i) l[i] /= d;
+    for (int i = q + 1; i < f; ++i) l[i] *= inv;
     pivot[q] = 1;
     if (d < 0.0) ++res.negative;
   };
   auto eliminate2 = [&](int q) {
-    const double a = at(q, q), b = at(q + 1, q), c = at(q + 1, q + 1), det = a * c - b * b;
+    const double a = at(q, q), b = at(q + 1, q), c = at(q + 1, q + 1), det = a * c - b * b, inv = 1.0 / det;
     const double* c0 = &at(0, q);
     const double* c1 = &at(0, q + 1);
     for (int col = q + 2; col < nfs; ++col) {
       const double x0 = at(col, q), x1 = at(col, q + 1);
-      const double w0 = (c * x0 - b * x1) / det, w1 = (a * x1 - b * x0) / det;
+      const double w0 = (c * x0 - b * x1) * inv, w1 = (a * x1 - b * x0) * inv;
       if (w0 == 0.0 && w1 == 0.0) continue;
       double* cc = &at(0, col);
       for (int i = col; i < f; ++i) cc[i] -= w0 * c0[i] + w1 * c1[i];
@@ -492,8 +494,8 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
     double* l1 = &at(0, q + 1);
     for (int i = q + 2; i < f; ++i) {
       const double x0 = l0[i], x1 = l1[i];
-      l0[i] = (c * x0 - b * x1) / det;
-      l1[i] = (a * x1 - b * x0) / det;
+      l0[i] = (c * x0 - b * x1) * inv;
+      l1[i] = (a * x1 - b * x0) * inv;
     }
     pivot[q] = 2, pivot[q + 1] = 3;
     if (det < 0.0) {
@@ -746,7 +748,7 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
       ensure(w.stackIndices, static_cast<size_t>(stackIndices + m));
       double* dst = &w.stackValues[stackValues];
       for (int b = 0; b < m; ++b) {
-        for (int a = b; a < m; ++a) dst[static_cast<long>(b) * m + a] = at(k + a, k + b);
+        std::memcpy(dst + static_cast<long>(b) * m + b, &at(k + b, k + b), sizeof(double) * (m - b));
       }
       std::memcpy(&w.stackIndices[stackIndices], index + k, sizeof(int) * m);
       w.stack.push_back({stackValues, stackIndices, m, nfs - k});
@@ -858,6 +860,8 @@ bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) 
     return r.zero == 0;
   }
 }
+
+long SparseLdlt::analysesOnThisThread() { return ldlt::analysisCount; }
 
 void SparseLdlt::solve(double* rhs) const {
   if (!ldlt::solve(reals_.data(), ints_.data(), rhs, work_.data())) throw std::logic_error("sparse LDLT: solve before factorize");

@@ -177,6 +177,8 @@ TEST(SparseLdlt, RefactorisationWithNewValuesAndRepeatedAnalysis) {
   const Triplets a = kkt(70, 40, 0.0, 21);
   ocp::SparseLdlt ldlt;
   ldlt.analyse(a.n, a.rows, a.cols);
+  ASSERT_TRUE(ldlt.factorize(a.values));
+  const long analyses = ocp::SparseLdlt::analysesOnThisThread();
   for (int round = 0; round < 3; ++round) {
     Triplets b = a;
     for (double& v : b.values) v *= 1.0 + 0.3 * round;
@@ -184,6 +186,7 @@ TEST(SparseLdlt, RefactorisationWithNewValuesAndRepeatedAnalysis) {
     ASSERT_TRUE(ldlt.factorize(b.values));
     EXPECT_EQ(ldlt.negativeEigenvalues(), eigenInertia(b.dense()).negative);
   }
+  EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), analyses);  // the same pattern and pairing: no new analysis
 }
 
 TEST(SparseLdlt, BadInputIsAnErrorNamingIt) {

@@ -98,6 +98,13 @@ class IpoptMpc final : public CentroidalMpc {
   std::string name() const override { return variantName(formulation_.variant()) + "-ipopt"; }
   /// Ipopt's final barrier parameter of the last solve.
   double lastMu() const;
+  /// Where the last solve's time went, by Ipopt's own timers (wall-clock s): the whole algorithm, the
+  /// KKT systems (Ipopt's assembly of the augmented matrix and the linear solver), their symbolic
+  /// analysis, numeric factorisation and back-solves.
+  struct Timing {
+    double total = 0.0, kkt = 0.0, analysis = 0.0, factorisation = 0.0, backsolve = 0.0;
+  };
+  Timing lastTiming() const;
 
   /// Runs Ipopt's own derivative checker (second order) on the problem of this update instead of
   /// solving it; returns its report. For tests.

@@ -36,6 +36,8 @@ class SparseLdlt {
   int delayedPivots() const { return delayed_; }  ///< columns passed to a parent front (all fronts)
   int fronts() const { return fronts_; }          ///< supernodes of the assembly tree
   long factorEntries() const { return factorEntries_; }  ///< reals stored by the factor
+  /// Symbolic analyses computed on this thread so far (a pattern and pairing seen before costs none).
+  static long analysesOnThisThread();
 
  private:
   std::shared_ptr<const ldlt::Pattern> pattern_;
