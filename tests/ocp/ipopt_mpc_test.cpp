@@ -246,6 +246,9 @@ TEST(IpoptMpc, ElasticModeEqualsTheHardPlanWhereThatIsFeasible) {
   for (auto [variant, vy] : {std::pair{Variant::Nonlinear, 1.0}, std::pair{Variant::Footsteps, 2.0}}) {
     const CentroidalFormulation f(OcpConfig{}, soloConstants(), variant);
     IpoptSettings hard = precise(), elastic = precise();
+    // both to the optimum: tol 1e-13 on the unscaled problem (at Ipopt's tol 1e-10 on its gradient-scaled
+    // problem the two stop 1e-8 apart in cost and 1e-4 apart in the flat force directions)
+    for (IpoptSettings* s : {&hard, &elastic}) s->options["tol"] = "1e-13", s->options["nlp_scaling_method"] = "none";
     hard.constraints = "hard";
     // (no bound relaxation: Ipopt's 1e-8 relaxation of s ≥ 0 and of the rows would differ between the two)
     hard.options["bound_relax_factor"] = elastic.options["bound_relax_factor"] = "0";
@@ -265,15 +268,13 @@ TEST(IpoptMpc, ElasticModeEqualsTheHardPlanWhereThatIsFeasible) {
     std::printf("%s %.0f m/s sideways: elastic vs hard, max |Δx| %.1e, |Δf| %.1e N, |Δr| %.1e m, costs %.10f / %.10f, "
                 "kinematic violation %.1e / %.1e\n",
                 variantName(variant).c_str(), vy, dx, df, dr, sa.cost, sb.cost, kinematicViolation(f, sa), kinematicViolation(f, sb));
-    // The same optimum: the costs agree to 1e-7 relative and neither plan violates a kinematic row. The
-    // plans themselves agree to 1e-4 m and 1e-2 N only: the optimum is flat in the forces (ℓ_f weighs
-    // 5e-5 N⁻²), so at tol 1e-10 two exact solutions can differ by sqrt(Δcost / 5e-5) in force.
-    EXPECT_NEAR(sa.cost, sb.cost, 1e-7 * sa.cost);
+    // The same plan: states, forces and footholds to 1e-8, the same cost, no kinematic violation.
+    EXPECT_NEAR(sa.cost, sb.cost, 1e-12 * sa.cost);
     EXPECT_LE(kinematicViolation(f, sb), 1e-9);
     EXPECT_LE(frictionViolation(f, sb), 1e-6);
-    EXPECT_LT(dx, 1e-4);
-    EXPECT_LT(df, 1e-2);
-    EXPECT_LT(dr, 1e-6);
+    EXPECT_LT(dx, 1e-8);
+    EXPECT_LT(df, 1e-8);
+    EXPECT_LT(dr, 1e-8);
   }
 }
 
