@@ -4,7 +4,7 @@
 // threshold CNTL(1), reporting INFO(15) negative eigenvalues, IFLAG 3 with INFO(2) the rank when
 // singular, −3 / −4 with INFO(2) the integers / reals needed when a delayed pivot outgrew the arrays;
 // MA27CD solves with what MA27BD left in A and IW. IW is re-allocated between analysis and
-// factorisation; IKEEP and NSTEPS persist. Here IKEEP holds the serial number of the analysis (a
+// factorisation; IKEEP and NSTEPS persist. Here IKEEP holds the serial number of the pattern (a
 // per-thread cache), A(NZ+1:) the factor and IW its integer part, prefixed by NZ.
 #include <coin/IpoptConfig.h>
 #include <coin/HSLLoader.h>
@@ -38,7 +38,7 @@ void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint*
   std::fill(info, info + 20, 0);
   try {
     const auto p = ldlt::patternOf(*n, *nz, irn, icn, 1);
-    const auto s = ldlt::plainAnalysis(p);  // (the values may pair zero diagonals: a similar size)
+    const auto s = ldlt::plainAnalysis(p);  // (the values pair weak diagonals later: a similar size)
     ikeep[0] = kKeepMagic;
     ikeep[1] = static_cast<int>(p->serial & 0x7fffffff);
     ikeep[2] = static_cast<int>(p->serial >> 31);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <thread>
 
 #include "support/centroidal_loop.hpp"
@@ -317,10 +318,12 @@ struct HorizonRun {
   std::vector<int> iterations;
   std::vector<MpcSolution> plans;
 };
-HorizonRun recedingHorizon(const CentroidalFormulation& f, const std::string& solver, int updates, double vx = 0.3) {
+HorizonRun recedingHorizon(const CentroidalFormulation& f, const std::string& solver, int updates, double vx = 0.3,
+                           const std::map<std::string, std::string>& options = {}) {
   IpoptSettings s;
   s.deadline = 0.0;
   s.options["linear_solver"] = solver;
+  for (const auto& [name, value] : options) s.options[name] = value;
   IpoptMpc mpc(f, s);
   GaitSchedule gait(GaitType::Trot);
   HorizonRun run;
@@ -357,6 +360,10 @@ TEST_P(IpoptVariants, OurLinearSolverGivesMumpsesIteratesAndPlans) {
   }
   EXPECT_NEAR(itOurs, itMumps, 0.1 * itMumps);
   EXPECT_LT(worst, 1e-8);
+  // Ipopt's arrays sized exactly to our analysis's estimate: where the factor outgrows them we ask for
+  // more (IFLAG −3 / −4) and Ipopt factorises again: the same plans
+  const HorizonRun tight = recedingHorizon(f, "ldlt", 12, 0.3, {{"ma27_la_init_factor", "1"}, {"ma27_liw_init_factor", "1"}});
+  for (size_t k = 0; k < ours.plans.size(); ++k) EXPECT_EQ(planDifference(tight.plans[k], ours.plans[k]), 0.0) << k;
   std::printf("%s: %d iterations with ldlt, %d with MUMPS; plans differ by %.1e at most\n", variantName(GetParam()).c_str(),
               itOurs, itMumps, worst);
 }
