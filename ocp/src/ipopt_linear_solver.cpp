@@ -80,6 +80,10 @@ void ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double*
     iw[1] = 0;
     const ldlt::Result r = ldlt::factorize(p, a, u, a + *nz, static_cast<long>(*la) - *nz, iw + kPrefix,
                                            static_cast<long>(*liw) - kPrefix);
+    if (r.nonFinite >= 0) {  // Ipopt: a fatal error of the linear solver, the solve ends
+      info[0] = -1;
+      return;
+    }
     if (!r.stored) {
       const bool ints = kPrefix + r.ints > *liw;
       info[0] = ints ? -3 : -4;

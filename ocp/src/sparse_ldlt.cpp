@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -637,6 +638,10 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   for (long t = 0; t < P.nz; ++t) {
     const int i = P.entryRow[t], j = P.entryCol[t];
     const double v = std::abs(values[t]);
+    if (!(v <= std::numeric_limits<double>::max())) {  // NaN or ±inf: no factorisation
+      res.nonFinite = t;
+      return res;
+    }
     w.scale[i] = std::max(w.scale[i], v);
     w.scale[j] = std::max(w.scale[j], v);
     if (i == j) {
@@ -850,6 +855,12 @@ bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) 
   for (;;) {
     const ldlt::Result r = ldlt::factorize(pattern_, values.data(), threshold, reals_.data(),
                                            static_cast<long>(reals_.size()), ints_.data(), static_cast<long>(ints_.size()));
+    if (r.nonFinite >= 0) {
+      throw std::invalid_argument("sparse LDLT: entry " + std::to_string(r.nonFinite) + " at (" +
+                                  std::to_string(pattern_->entryRow[r.nonFinite]) + ", " +
+                                  std::to_string(pattern_->entryCol[r.nonFinite]) + ") is " +
+                                  std::to_string(values[r.nonFinite]));
+    }
     if (!r.stored) {  // delayed pivots made the factor larger than the analysis said
       reals_.resize(r.reals), ints_.resize(r.ints);
       continue;

@@ -51,6 +51,7 @@ struct Result {
   int fronts = 0;
   long reals = 0, ints = 0;  // the storage this factor needs
   bool stored = false;       // false: `reals`/`ints` exceeded the space given, nothing usable stored
+  long nonFinite = -1;       // the first triplet with a non-finite value (then nothing is factorised)
 };
 
 /// Factorises A (values per triplet) into factor[0, lreals) and ifactor[0, lints), pivot threshold u.

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <limits>
 #include <random>
 
 namespace {
@@ -201,4 +203,11 @@ TEST(SparseLdlt, BadInputIsAnErrorNamingIt) {
   ldlt.analyse(2, {0, 1}, {0, 1});
   EXPECT_THROW(ldlt.factorize({1.0}), std::invalid_argument);
   EXPECT_THROW(ldlt.factorize({1.0, 2.0}, 0.0), std::invalid_argument);
+  try {
+    ldlt.factorize({1.0, std::nan("")});
+    FAIL() << "a NaN was factorised";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("entry 1 at (1, 1) is nan"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ldlt.factorize({std::numeric_limits<double>::infinity(), 1.0}), std::invalid_argument);
 }
