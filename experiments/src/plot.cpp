@@ -11,7 +11,7 @@
 namespace experiments {
 
 SvgFigure::Panel& SvgFigure::addPanel(std::string title, std::string xlabel, std::string ylabel) {
-  panels_.push_back(Panel{std::move(title), std::move(xlabel), std::move(ylabel), {}, false});
+  panels_.push_back(Panel{std::move(title), std::move(xlabel), std::move(ylabel), {}, false, 0.0});
   return panels_.back();
 }
 
@@ -60,14 +60,18 @@ std::string escape(const std::string& s) {
 
 void SvgFigure::write(const std::string& path) const {
   const double left = 70, right = 20, top = 30, bottom = 45;
-  const double height = panelHeight_ * static_cast<double>(panels_.size());
+  auto heightOf = [&](const Panel& p) { return p.height > 0.0 ? p.height : panelHeight_; };
+  double height = 0.0;
+  for (const Panel& p : panels_) height += heightOf(p);
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   for (std::size_t k = 0; k < panels_.size(); ++k) {
     const Panel& p = panels_[k];
-    const double y0 = panelHeight_ * static_cast<double>(k);
-    double pw = width_ - left - right, ph = panelHeight_ - top - bottom;
+    double y0 = 0.0;
+    for (std::size_t j = 0; j < k; ++j) y0 += heightOf(panels_[j]);
+    const double panelHeight = heightOf(p);
+    double pw = width_ - left - right, ph = panelHeight - top - bottom;
     Range rx, ry;
     for (const Series& s : p.series) {
       for (double v : s.x) rx.add(v);
@@ -101,22 +105,37 @@ void SvgFigure::write(const std::string& path) const {
         }
       }
     }
-    svg << "<text x=\"" << left + pw / 2 << "\" y=\"" << y0 + panelHeight_ - 8 << "\" text-anchor=\"middle\">"
+    svg << "<text x=\"" << left + pw / 2 << "\" y=\"" << y0 + panelHeight - 8 << "\" text-anchor=\"middle\">"
         << escape(p.xlabel) << "</text>\n<text transform=\"translate(16," << y0 + top + ph / 2
         << ") rotate(-90)\" text-anchor=\"middle\">" << escape(p.ylabel) << "</text>\n";
     double legendY = y0 + top + 14;
     for (const Series& s : p.series) {
-      svg << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"1.5\""
-          << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\"";
       const std::size_t n = std::min(s.x.size(), s.y.size());
-      const std::size_t stride = std::max<std::size_t>(1, n / 4000);  // at most ~4000 points per line
-      for (std::size_t i = 0; i < n; i += stride) {
-        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) svg << X(s.x[i]) << ',' << Y(s.y[i]) << ' ';
+      if (s.markers) {
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+          svg << "<circle cx=\"" << X(s.x[i]) << "\" cy=\"" << Y(s.y[i]) << "\" r=\"3\" fill=\"none\" stroke=\"" << s.color
+              << "\" stroke-width=\"1.5\"/>\n";
+        }
+        svg << "<circle cx=\"" << left + pw - 177 << "\" cy=\"" << legendY - 4 << "\" r=\"3\" fill=\"none\" stroke=\""
+            << s.color << "\" stroke-width=\"1.5\"/>";
+      } else {
+        const std::string open = "<polyline fill=\"none\" stroke=\"" + s.color + "\" stroke-width=\"1.5\"" +
+                                 (s.dashed ? " stroke-dasharray=\"6,4\"" : "") + " points=\"";
+        const std::size_t stride = std::max<std::size_t>(1, n / 4000);  // at most ~4000 points per line
+        svg << open;
+        for (std::size_t i = 0; i < n; i += stride) {
+          if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
+            svg << X(s.x[i]) << ',' << Y(s.y[i]) << ' ';
+          } else {
+            svg << "\"/>\n" << open;  // a break in the line
+          }
+        }
+        svg << "\"/>\n<line x1=\"" << left + pw - 190 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << left + pw - 165
+            << "\" y2=\"" << legendY - 4 << "\" stroke=\"" << s.color << "\" stroke-width=\"2\""
+            << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>";
       }
-      svg << "\"/>\n<line x1=\"" << left + pw - 190 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << left + pw - 165
-          << "\" y2=\"" << legendY - 4 << "\" stroke=\"" << s.color << "\" stroke-width=\"2\""
-          << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/><text x=\"" << left + pw - 160 << "\" y=\"" << legendY
-          << "\">" << escape(s.label) << "</text>\n";
+      svg << "<text x=\"" << left + pw - 160 << "\" y=\"" << legendY << "\">" << escape(s.label) << "</text>\n";
       legendY += 16;
     }
   }

@@ -1,6 +1,7 @@
 #include "experiments/walk.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -249,6 +250,12 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   const double dt = config.sim.controlPeriod, mu = config.controller.ocp.mu;
   const long ticks = std::lround((config.controller.hold + duration) / dt);
   std::vector<double> t, vx, vy, wz, rvx, rvy, rwz, px, py, holdVx, holdRoll, holdPitch, tickTorque;
+  // the top view's footholds at each touchdown of the plan (planned: the swing target of the tick
+  // before; actual: where the foot is in Bullet), and the contact sequence (NaN: in swing)
+  std::vector<double> plannedX, plannedY, actualX, actualY;
+  std::array<std::vector<double>, 4> stance;
+  ocp::Contacts lastContacts{};
+  ocp::FootVectors lastTargets = ocp::constantFeet(NAN);
   std::array<double, 3> sumHold{}, sumWalk{};
   std::array<int, 3> nHold{};
   int walkSamples = 0;
@@ -325,7 +332,16 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
           s.planDeviation = std::max(s.planDeviation, d);
           s.planDeviationEnd = d;
         }
+        for (int i = 0; i < 4; ++i) {
+          if (r.contacts[i] && !lastContacts[i] && std::isfinite(lastTargets[i].x())) {
+            plannedX.push_back(lastTargets[i].x()), plannedY.push_back(lastTargets[i].y());
+            const Vector3& foot = truth.oMf[footIds[i]].p;
+            actualX.push_back(foot.x()), actualY.push_back(foot.y());
+          }
+        }
+        lastContacts = r.contacts, lastTargets = r.feetTarget;
         if (k % 10 == 0) {
+          for (int i = 0; i < 4; ++i) stance[i].push_back(r.contacts[i] ? 3.0 - i : NAN);
           t.push_back(r.walkTime), vx.push_back(v.x()), vy.push_back(v.y()), wz.push_back(v.z());
           rvx.push_back(r.reference.vx), rvy.push_back(r.reference.vy), rwz.push_back(r.reference.wz);
           px.push_back(position.x()), py.push_back(position.y());
@@ -415,7 +431,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   panel("lateral velocity", "m/s", vy, rvy);
   panel("yaw rate", "rad/s", wz, rwz);
   velocities.write(outDir + "/velocities.svg");
-  SvgFigure top(700, 600);
+  SvgFigure top(900, 380);
   auto& p = top.addPanel("top view — " + title, "x (m)", "y (m)");
   p.equalAspect = true;
   p.series.push_back({"base", "#1f77b4", px, py});
@@ -424,6 +440,12 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
     for (const Vector3& c : planned) plan.x.push_back(walkStart.x() + c.x() - planned[0].x()), plan.y.push_back(walkStart.y() + c.y() - planned[0].y());
     p.series.push_back(plan);
   }
+  p.series.push_back({"footholds planned", "#2ca02c", plannedX, plannedY, false, true});
+  p.series.push_back({"footholds (Bullet)", "#000000", actualX, actualY, false, true});
+  auto& gaitPanel = top.addPanel("contact sequence (a line: in stance)", "walking time (s)", "leg: 3 FL, 2 FR, 1 HL, 0 HR");
+  gaitPanel.height = 220;
+  const char* colors[4] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"};
+  for (int i = 0; i < 4; ++i) gaitPanel.series.push_back({kLegs[i], colors[i], t, stance[i]});
   top.write(outDir + "/top_view.svg");
   if (!error.empty()) throw std::runtime_error(error + " (the run folder " + outDir + " holds what was written)");
   return s;

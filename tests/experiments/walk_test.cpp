@@ -179,6 +179,16 @@ TEST(ClosedLoop, TheRunFolderHoldsEveryFile) {
   int rows = -1;
   for (std::string line; std::getline(series, line);) ++rows;
   EXPECT_EQ(rows, 1500);  // 0.5 s hold + 1 s, one row per tick
+  // the top view: the footholds of every touchdown, planned and in Bullet (a circle each, and one per
+  // legend entry), and the contact sequence below it
+  const std::string top = testing_support::readText(dir + "/top_view.svg");
+  for (const char* label : {"footholds planned", "footholds (Bullet)", "contact sequence"}) {
+    EXPECT_NE(top.find(label), std::string::npos) << label;
+  }
+  int circles = 0;
+  for (std::size_t at = top.find("<circle"); at != std::string::npos; at = top.find("<circle", at + 1)) ++circles;
+  EXPECT_EQ(circles % 2, 0);
+  EXPECT_GE(circles, 2 + 2 * 6);  // a trot in place, 1 s from rest: 8 touchdowns
   // the resolved config reads back to the same run
   const auto again = robot::config::load<WalkConfig>(dir + "/config.yaml");
   EXPECT_EQ(robot::config::toYaml(again), robot::config::toYaml(config));

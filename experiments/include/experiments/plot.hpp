@@ -9,15 +9,18 @@ namespace experiments {
 /// from the data (with 5 % margin) unless `equalAspect` (top views: one metre is as long on both axes).
 class SvgFigure {
  public:
+  /// A line through the points (broken where a coordinate is not finite), or markers at them.
   struct Series {
     std::string label, color;
     std::vector<double> x, y;
     bool dashed = false;
+    bool markers = false;  ///< circles at the points instead of a line
   };
   struct Panel {
     std::string title, xlabel, ylabel;
     std::vector<Series> series;
     bool equalAspect = false;
+    double height = 0.0;  ///< px; 0: the figure's panel height
   };
 
   explicit SvgFigure(double width = 900, double panelHeight = 260) : width_(width), panelHeight_(panelHeight) {}
