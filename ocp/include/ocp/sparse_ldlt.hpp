@@ -16,9 +16,10 @@ struct Pattern;
 /// same test on its inverse); a column no pivot accepts is delayed to the parent front. D gives the
 /// inertia; pivots below 1e-14 of their row's largest entry are zero (rank deficiency).
 ///
-/// The order: AMD on the graph where each zero diagonal is paired with its largest neighbour (one
-/// vertex, one front: a 2×2 pivot is always at hand for the multiplier rows of a KKT matrix).
-/// Model/data split: the pattern and its analyses (one per pairing of zero diagonals) are immutable and
+/// The order: AMD on the graph where each weak diagonal (|a_ii| < u max_j |a_ij|) is paired with its
+/// largest free neighbour (one vertex, one front: a 2×2 pivot is at hand for the multiplier rows of a
+/// KKT matrix). Non-finite values are an error naming the entry.
+/// Model/data split: the pattern and its analyses (one per pairing of weak diagonals) are immutable and
 /// cached per thread, so a repeated matrix costs no analysis; factorize() and solve() work in this
 /// object's storage and a per-thread workspace (no allocation once the sizes are reached).
 class SparseLdlt {
