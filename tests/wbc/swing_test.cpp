@@ -57,7 +57,9 @@ TEST(SwingTrajectory, AFixedTargetGivesTheLiftOffQuinticAtEveryTick) {
     s.update(k * 0.001, Eigen::Vector2d(0.08, 0.1));
     ASSERT_NEAR(s.position().x(), x.position(k * 0.001), 1e-12) << k;
     ASSERT_NEAR(s.velocity().x(), x.velocity(k * 0.001), 1e-10) << k;
-    if (k == 120) EXPECT_NEAR(s.position().x(), 0.04, 1e-12);
+    if (k == 120) {
+      EXPECT_NEAR(s.position().x(), 0.04, 1e-12);
+    }
   }
 }
 
