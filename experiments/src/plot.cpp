@@ -66,10 +66,9 @@ void SvgFigure::write(const std::string& path) const {
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  for (std::size_t k = 0; k < panels_.size(); ++k) {
+  double y0 = 0.0;  // the panel's top
+  for (std::size_t k = 0; k < panels_.size(); y0 += heightOf(panels_[k]), ++k) {
     const Panel& p = panels_[k];
-    double y0 = 0.0;
-    for (std::size_t j = 0; j < k; ++j) y0 += heightOf(panels_[j]);
     const double panelHeight = heightOf(p);
     double pw = width_ - left - right, ph = panelHeight - top - bottom;
     Range rx, ry;

@@ -67,7 +67,7 @@ struct ReplayStats {
 // Replays `count` recorded updates (all by default); the first update of a warm-started run is cold and
 // is left out of the times when `skipFirst`.
 void replay(CentroidalMpc& mpc, const Recording& rec, ReplayStats& stats, int count = -1, bool skipFirst = false,
-            const std::function<void()>& afterEach = {}) {
+            const std::function<void(const MpcSolution&)>& afterEach = {}) {
   GaitSchedule gait(GaitType::Trot);
   mpc.reset();
   const int n = count < 0 ? static_cast<int>(rec.inputs.size()) : count;
@@ -77,7 +77,7 @@ void replay(CentroidalMpc& mpc, const Recording& rec, ReplayStats& stats, int co
     stats.iterations += s.iterations;
     stats.failures += !s.ok;
     ++stats.updates;
-    if (afterEach && (k > 0 || !skipFirst)) afterEach();
+    if (afterEach && (k > 0 || !skipFirst)) afterEach(s);
     gait.roll();
   }
 }
@@ -151,7 +151,7 @@ void BM_IpoptMpcUpdate(benchmark::State& st) {
   ReplayStats r;
   IpoptMpc::Timing share;  // Ipopt's timers summed over the replay, as shares of its total
   for (auto _ : st) {
-    replay(mpc, rec, r, warm ? -1 : 100, warm, [&] {
+    replay(mpc, rec, r, warm ? -1 : 100, warm, [&](const MpcSolution&) {
       const IpoptMpc::Timing t = mpc.lastTiming();
       share.total += t.total, share.kkt += t.kkt, share.analysis += t.analysis;
       share.factorisation += t.factorisation, share.backsolve += t.backsolve;
@@ -195,18 +195,7 @@ void BM_InfeasibleUpdate(benchmark::State& st) {
   IpoptMpc mpc(f, s);
   ReplayStats r;
   std::map<std::string, int> statuses;
-  for (auto _ : st) {
-    GaitSchedule gait(GaitType::Trot);
-    mpc.reset();
-    for (int k = 0; k < 100; ++k, gait.roll()) {
-      const MpcSolution& sol = mpc.update(rec.inputs[k], gait);
-      r.seconds.push_back(sol.solveSeconds);
-      r.iterations += sol.iterations;
-      r.failures += !sol.ok;
-      ++r.updates;
-      ++statuses[sol.status];
-    }
-  }
+  for (auto _ : st) replay(mpc, rec, r, 100, false, [&](const MpcSolution& sol) { ++statuses[sol.status]; });
   st.counters["median_ms"] = 1e3 * percentile(r.seconds, 0.5);
   st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
   st.counters["iterations"] = r.iterations / r.updates;

@@ -65,10 +65,10 @@ inline void setOptions(Ipopt::OptionsList& o, const std::map<std::string, std::s
   }
 }
 
-// The process-wide lock when the settings use MUMPS (not thread-safe), none with ours.
+// The process-wide lock when the settings use MUMPS (not thread-safe), none with ours (validate()
+// requires linear_solver).
 inline std::unique_lock<std::mutex> solverLock(const IpoptSettings& s) {
-  const auto it = s.options.find("linear_solver");
-  if (it != s.options.end() && it->second == "mumps") return std::unique_lock<std::mutex>(ipoptMutex());
+  if (s.options.at("linear_solver") == "mumps") return std::unique_lock<std::mutex>(ipoptMutex());
   return {};
 }
 

@@ -18,6 +18,7 @@ IpoptSettings offlineSettings(IpoptSettings base) {
 
 OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProfile& profile, GaitType gaitType,
                               const IpoptSettings& settings, double height) {
+  settings.validate();
   const auto start = std::chrono::steady_clock::now();
   const OcpConfig& c = f.config();
   const int N = static_cast<int>(std::lround(profile.duration() / c.dt));

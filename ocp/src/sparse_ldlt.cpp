@@ -411,7 +411,7 @@ namespace {
 
 /// The per-thread working memory of a factorisation: grows to the largest problem, never shrinks.
 struct Workspace {
-  std::vector<double> front, stackValues, scale, bestValue, diagonal, product;
+  std::vector<double> front, stackValues, scale, offDiagonalMax, diagonal, product;
   std::vector<int> map, stackIndices, index, pivot, partner, location;
   struct Block {
     long values, indices;
@@ -627,13 +627,13 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   ensure(w.map, n);
   ensure(w.scale, n);
   ensure(w.partner, n);
-  ensure(w.bestValue, n);
+  ensure(w.offDiagonalMax, n);
   ensure(w.diagonal, n);
   std::fill(w.map.begin(), w.map.begin() + n, -1);
   std::fill(w.scale.begin(), w.scale.begin() + n, 0.0);
   std::fill(w.diagonal.begin(), w.diagonal.begin() + n, 0.0);
   std::fill(w.partner.begin(), w.partner.begin() + n, -1);
-  std::fill(w.bestValue.begin(), w.bestValue.begin() + n, 0.0);
+  std::fill(w.offDiagonalMax.begin(), w.offDiagonalMax.begin() + n, 0.0);
   // diagonals, rows' largest entries (the zero-pivot test) and largest off-diagonal entries
   for (long t = 0; t < P.nz; ++t) {
     const int i = P.entryRow[t], j = P.entryCol[t];
@@ -647,13 +647,13 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
     if (i == j) {
       w.diagonal[i] += values[t];
     } else {
-      w.bestValue[i] = std::max(w.bestValue[i], v), w.bestValue[j] = std::max(w.bestValue[j], v);
+      w.offDiagonalMax[i] = std::max(w.offDiagonalMax[i], v), w.offDiagonalMax[j] = std::max(w.offDiagonalMax[j], v);
     }
   }
   // A weak diagonal (|a_ii| < u max_j |a_ij|: no 1×1 pivot) is paired with its largest free neighbour,
   // the rows with fewest neighbours first (a slack has one: its multiplier).
   for (int i : P.byDegree) {
-    if (!(std::abs(w.diagonal[i]) < u * w.bestValue[i]) || w.partner[i] >= 0) continue;
+    if (!(std::abs(w.diagonal[i]) < u * w.offDiagonalMax[i]) || w.partner[i] >= 0) continue;
     int j = -1;
     double best = -1.0;
     for (int q = P.ap[i]; q < P.ap[i + 1]; ++q) {

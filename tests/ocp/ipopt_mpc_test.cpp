@@ -334,18 +334,6 @@ HorizonRun recedingHorizon(const CentroidalFormulation& f, const std::string& so
   return run;
 }
 
-double planDifference(const MpcSolution& a, const MpcSolution& b) {
-  double d = 0.0;
-  for (size_t k = 0; k < a.states.size(); ++k) d = std::max(d, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
-  for (size_t k = 0; k < a.forceTrajectory.size(); ++k) {
-    for (int i = 0; i < kFeet; ++i) d = std::max(d, (a.forceTrajectory[k][i] - b.forceTrajectory[k][i]).cwiseAbs().maxCoeff());
-  }
-  for (size_t k = 0; k < a.footholds.size(); ++k) {
-    for (int i = 0; i < kFeet; ++i) d = std::max(d, (a.footholds[k][i] - b.footholds[k][i]).cwiseAbs().maxCoeff());
-  }
-  return d;
-}
-
 TEST_P(IpoptVariants, OurLinearSolverGivesMumpsesIteratesAndPlans) {
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), GetParam());
   const HorizonRun ours = recedingHorizon(f, "ldlt", 12), mumps = recedingHorizon(f, "mumps", 12);
@@ -406,6 +394,13 @@ TEST(IpoptMpc, AnOptionIpoptRejectsIsNamed) {
   try {
     IpoptMpc mpc(f, s);
     FAIL() << "an unknown linear solver was accepted";
+  } catch (const robot::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("options.linear_solver"), std::string::npos) << e.what();
+  }
+  s.options.erase("linear_solver");  // (removed with `~`: Ipopt would pick its own, unlocked)
+  try {
+    IpoptMpc mpc(f, s);
+    FAIL() << "a removed linear solver was accepted";
   } catch (const robot::config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("options.linear_solver"), std::string::npos) << e.what();
   }

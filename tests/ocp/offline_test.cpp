@@ -54,11 +54,7 @@ TEST(Offline, OurLinearSolverPlansWhatMumpsPlans) {
   ASSERT_TRUE(a.ok) << a.status;
   EXPECT_STREQ(a.status, b.status);
   EXPECT_NEAR(a.iterations, b.iterations, 0.1 * b.iterations);
-  double worst = 0.0;
-  for (size_t k = 0; k < a.states.size(); ++k) worst = std::max(worst, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
-  for (size_t k = 0; k < a.forceTrajectory.size(); ++k) {
-    for (int i = 0; i < kFeet; ++i) worst = std::max(worst, (a.forceTrajectory[k][i] - b.forceTrajectory[k][i]).cwiseAbs().maxCoeff());
-  }
+  const double worst = planDifference(a, b);  // states, forces and footholds
   EXPECT_LT(worst, 1e-8);
   std::printf("offline, 100 nodes: %d iterations with ldlt, %d with MUMPS; plans differ by %.1e\n", a.iterations,
               b.iterations, worst);

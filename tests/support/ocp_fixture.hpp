@@ -22,3 +22,18 @@ inline ocp::FootVectors feetUnderShoulders(double x, double y, double yaw, doubl
   }
   return feet;
 }
+
+/// The largest difference between two plans of the same horizon: states, forces and footholds.
+inline double planDifference(const ocp::MpcSolution& a, const ocp::MpcSolution& b) {
+  double d = 0.0;
+  for (std::size_t k = 0; k < a.states.size(); ++k) d = std::max(d, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
+  for (std::size_t k = 0; k < a.forceTrajectory.size(); ++k) {
+    for (int i = 0; i < ocp::kFeet; ++i) {
+      d = std::max(d, (a.forceTrajectory[k][i] - b.forceTrajectory[k][i]).cwiseAbs().maxCoeff());
+    }
+  }
+  for (std::size_t k = 0; k < a.footholds.size(); ++k) {
+    for (int i = 0; i < ocp::kFeet; ++i) d = std::max(d, (a.footholds[k][i] - b.footholds[k][i]).cwiseAbs().maxCoeff());
+  }
+  return d;
+}

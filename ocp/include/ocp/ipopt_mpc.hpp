@@ -70,8 +70,9 @@ struct IpoptSettings {
                            "'elastic' or 'hard'");
     robot::config::require(elasticWeight > 0.0 && elasticWeight <= 1e12, "elastic_weight", elasticWeight, "in (0, 1e12]");
     const auto solver = options.find("linear_solver");
-    robot::config::require(solver == options.end() || solver->second == "ldlt" || solver->second == "mumps",
-                           "options.linear_solver", solver == options.end() ? "" : solver->second,
+    // (required: without it Ipopt would pick its own, and the lock below could not know it is MUMPS)
+    robot::config::require(solver != options.end() && (solver->second == "ldlt" || solver->second == "mumps"),
+                           "options.linear_solver", solver == options.end() ? "(removed)" : solver->second,
                            "'ldlt' (ours, the default) or 'mumps' (Ipopt's, the reference)");
     robot::config::require(feasibleAtDeadline >= 0.0 && feasibleAtDeadline <= 1.0, "feasible_at_deadline",
                            feasibleAtDeadline, "in [0, 1]");

@@ -14,8 +14,8 @@ namespace wbc {
 using robot::Vector3;
 using robot::Vector6;
 using ocp::constantFeet;
+using ocp::Contacts;
 using ocp::FootVectors;
-using Contacts = std::array<bool, 4>;
 
 struct WbcConfig {
   double kp = 10.0;            ///< task position gain (1/s²)
