@@ -234,7 +234,8 @@ BENCHMARK(BM_OfflinePlan)
     ->Unit(benchmark::kMillisecond);
 
 // One KKT system of the footstep MPC as Ipopt builds it (captured at the first factorisation of the
-// 61st warm update of the closed loop): factorise + solve, ours (arg 0) against MUMPS (arg 1) with
+// 61st warm update of the closed loop): factorise + solve, ours (arg 0; arg 2: pivot threshold 0.01)
+// against MUMPS (arg 1) with
 // Ipopt's settings for it (AMD, pivot threshold 1e-6, scaling 77, no refinement), analysis done once.
 const KktMatrix& footstepKkt() {
   static const KktMatrix kkt = [] {
@@ -261,19 +262,35 @@ void BM_KktFactorSolve(benchmark::State& st) {
   auto fill = [&] {
     for (int i = 0; i < kkt.n; ++i) rhs[i] = std::sin(1.0 + i);
   };
-  if (st.range(0) == 0) {
+  if (st.range(0) != 1) {
+    const double u = st.range(0) == 0 ? 1e-8 : 1e-2;  // Ipopt's ma27_pivtol, or MUMPS's usual threshold
     SparseLdlt ldlt;
     ldlt.analyse(kkt.n, kkt.rows, kkt.cols);
     for (auto _ : st) {
-      ldlt.factorize(kkt.values, 1e-8);  // (Ipopt's ma27_pivtol)
+      ldlt.factorize(kkt.values, u);
       fill();
       ldlt.solve(rhs.data());
       benchmark::DoNotOptimize(rhs.data());
     }
+    // the relative residual ‖A x − b‖∞ / (‖A‖max ‖x‖∞ + ‖b‖∞) of the last solve
+    std::vector<double> ax(kkt.n, 0.0);
+    double amax = 0.0, xmax = 0.0, bmax = 0.0, res = 0.0;
+    for (std::size_t t = 0; t < kkt.values.size(); ++t) {
+      const int i = kkt.rows[t], j = kkt.cols[t];
+      ax[i] += kkt.values[t] * rhs[j];
+      if (i != j) ax[j] += kkt.values[t] * rhs[i];
+      amax = std::max(amax, std::abs(kkt.values[t]));
+    }
+    for (int i = 0; i < kkt.n; ++i) {
+      const double b = std::sin(1.0 + i);
+      res = std::max(res, std::abs(ax[i] - b)), xmax = std::max(xmax, std::abs(rhs[i])), bmax = std::max(bmax, std::abs(b));
+    }
+    st.counters["log10_residual"] = std::log10(res / (amax * xmax + bmax));  // (beyond the counters' SI prefixes)
+    st.counters["delayed"] = ldlt.delayedPivots();
     st.counters["fronts"] = ldlt.fronts();
     st.counters["factor_reals"] = static_cast<double>(ldlt.factorEntries());
     st.counters["negative"] = ldlt.negativeEigenvalues();
-    st.SetLabel("ldlt");
+    st.SetLabel(u == 1e-8 ? "ldlt, u = 1e-8" : "ldlt, u = 0.01");
   } else {
     DMUMPS_STRUC_C id{};
     id.job = -1, id.par = 1, id.sym = 2, id.comm_fortran = -987654;  // (USE_COMM_WORLD)
@@ -306,7 +323,7 @@ void BM_KktFactorSolve(benchmark::State& st) {
   st.counters["n"] = kkt.n;
   st.counters["nonzeros"] = static_cast<double>(kkt.values.size());
 }
-BENCHMARK(BM_KktFactorSolve)->Arg(0)->Arg(1)->ArgName("solver")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KktFactorSolve)->Arg(0)->Arg(1)->Arg(2)->ArgName("solver")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
