@@ -50,7 +50,8 @@ endif()
 # the exported targets solo::robot, solo::sim, solo::ocp, solo::wbc, solo::experiments.
 install(TARGETS robot sim ocp wbc experiments solo_bullet EXPORT solo12Targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS solo12_walk solo12_experiment solo12_offline_trajectory solo12_model_summary
+install(TARGETS solo12_walk solo12_experiment solo12_offline_trajectory solo12_model_summary solo12_run
+                solo12_board_emulator
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(layer robot sim ocp wbc experiments)
   install(DIRECTORY ${layer}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -19,7 +19,9 @@ add_library(experiments
   src/plot.cpp
   src/walk.cpp
   src/sweep.cpp
-  src/merge.cpp)
+  src/merge.cpp
+  src/run_folder.cpp
+  src/hardware.cpp)
 target_include_directories(experiments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(experiments PUBLIC solo::wbc solo::sim PRIVATE $<BUILD_INTERFACE:solo_warnings>)
@@ -30,6 +32,9 @@ add_library(solo::experiments ALIAS experiments)
 
 add_executable(solo12_walk tools/walk.cpp)
 target_link_libraries(solo12_walk PRIVATE solo::experiments solo_warnings)
+
+add_executable(solo12_run tools/run.cpp)
+target_link_libraries(solo12_run PRIVATE solo::experiments solo_warnings)
 
 add_executable(solo12_experiment tools/experiment.cpp)
 target_link_libraries(solo12_experiment PRIVATE solo::experiments solo_warnings)

@@ -1,5 +1,6 @@
 # robot: the Solo-12 model (URDF → immutable Model) and our rigid-body algorithms.
-# The bottom layer: depends on Eigen and urdfdom only.
+# The bottom layer: depends on Eigen and urdfdom only (and POSIX sockets and threads for the network link).
+find_package(Threads REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(console_bridge REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -18,11 +19,14 @@ function(solo_robot_library name)
     src/statics.cpp
     src/interface.cpp
     src/estimator.cpp
-    src/wire.cpp)
+    src/wire.cpp
+    src/udp.cpp
+    src/udp_robot.cpp
+    src/realtime.cpp)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name}
-    PUBLIC Eigen3::Eigen yaml-cpp
+    PUBLIC Eigen3::Eigen yaml-cpp Threads::Threads
     PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} PkgConfig::TINYXML $<BUILD_INTERFACE:solo_warnings>)
   target_compile_definitions(${name} PRIVATE SOLO_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}"
                                              SOLO_INSTALL_DATA_DIR="${SOLO_INSTALL_DATA_DIR}")

@@ -12,6 +12,7 @@ target_compile_definitions(solo_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 
 add_library(sim
   src/bullet_simulation.cpp
+  src/board_emulator.cpp
   src/centroidal_plant.cpp)
 add_library(solo::sim ALIAS sim)
 target_include_directories(sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -21,3 +22,6 @@ target_link_libraries(sim
   PRIVATE solo_bullet SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           $<BUILD_INTERFACE:solo_warnings>)
 target_compile_definitions(sim PUBLIC $<BUILD_INTERFACE:SOLO_SIM_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs">)
+
+add_executable(solo12_board_emulator tools/board_emulator.cpp)
+target_link_libraries(solo12_board_emulator PRIVATE sim $<BUILD_INTERFACE:solo_warnings>)

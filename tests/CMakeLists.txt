@@ -41,7 +41,8 @@ add_test(NAME experiments.MemcheckOfAShortWalk COMMAND bash ${CMAKE_SOURCE_DIR}/
 set_tests_properties(experiments.MemcheckOfAShortWalk PROPERTIES TIMEOUT 600)
 
 # every tool prints its usage and exits 0 on --help
-foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_model_summary)
+foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_model_summary solo12_run
+             solo12_board_emulator)
   add_test(NAME tools.${tool}.Help COMMAND bash -c "out=$($<TARGET_FILE:${tool}> --help) && grep -q '^usage: ' <<< \"$out\"")
 endforeach()
 
@@ -65,3 +66,13 @@ add_test(NAME viewer.ReplayPageDrawsTheRobotAndScrubs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/replay_test.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${CMAKE_BINARY_DIR}/test-scratch/viewer)
 set_tests_properties(viewer.ReplayPageDrawsTheRobotAndScrubs PROPERTIES TIMEOUT 600)
+
+# Real-time runs over loopback: solo12_run against solo12_board_emulator, processes started and stopped
+# by the test (pytest). Serial: a real-time test does not share the machine with another test.
+foreach(case ten_second_real_time_walk_over_loopback five_percent_packet_loss the_board_damps_within_50_ms
+             link_falls_silent fuzzed_packets_are_refused fuzz_at_both_ends)
+  add_test(NAME realtime.${case}
+           COMMAND /usr/bin/python3 -m pytest -q -s -p no:cacheprovider -k ${case} ${CMAKE_CURRENT_SOURCE_DIR}/realtime/loopback_test.py)
+  set_tests_properties(realtime.${case} PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+                       ENVIRONMENT "SOLO_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};SOLO_TEST_SCRATCH=${CMAKE_BINARY_DIR}/test-scratch/realtime")
+endforeach()

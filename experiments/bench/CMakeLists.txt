@@ -1,2 +1,6 @@
 solo_add_benchmark(loop_bench loop_bench.cpp)
 target_link_libraries(loop_bench PRIVATE solo::wbc solo::sim)
+solo_add_benchmark(realtime_bench realtime_bench.cpp)
+target_link_libraries(realtime_bench PRIVATE solo::experiments)
+target_compile_definitions(realtime_bench PRIVATE SOLO_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(realtime_bench solo12_board_emulator)

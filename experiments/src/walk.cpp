@@ -15,6 +15,7 @@
 
 #include "experiments/plot.hpp"
 #include "experiments/replay.hpp"
+#include "run_folder.hpp"
 #include "ocp/offline.hpp"
 #include "robot/estimator.hpp"
 #include "robot/solo12.hpp"
@@ -22,15 +23,18 @@
 
 namespace experiments {
 
+using detail::File;
+using detail::percentile;
+using detail::quote;
+using detail::writeMetadata;
+using detail::writeMpcLog;
 using robot::Matrix3;
 using robot::Vector3;
 
-void WalkConfig::validate() const {
+void validateScenario(const std::string& scenario, const std::vector<ocp::VelocityProfile::Knot>& knots, double timeScale) {
   using robot::config::require;
-  const auto isNamed = [](const std::string& n) { return n == "forward" || n == "s-curve" || n == "stand" || n == "turn"; };
-  require(isNamed(scenario) || scenario == "custom" || scenario == "offline", "scenario", scenario,
-          "forward, s-curve, stand, turn, custom or offline");
-  require(isNamed(offlineScenario), "offline_scenario", offlineScenario, "forward, s-curve, stand or turn");
+  require(scenario == "forward" || scenario == "s-curve" || scenario == "stand" || scenario == "turn" || scenario == "custom",
+          "scenario", scenario, "forward, s-curve, stand, turn or custom");
   require(scenario != "custom" || knots.size() >= 2, "knots", "at least two knots for a custom scenario");
   require(scenario == "custom" || knots.empty(), "knots", "only with scenario: custom");
   for (std::size_t i = 1; i < knots.size(); ++i) {
@@ -38,9 +42,26 @@ void WalkConfig::validate() const {
             "after the previous knot's t = " + std::to_string(knots[i - 1].t));
   }
   require(timeScale > 0.0 && timeScale <= 100.0, "time_scale", timeScale, "in (0, 100]");
+  require(scenarioProfile(scenario, knots, timeScale).duration() <= 3600.0, "time_scale", timeScale,
+          "such that the scenario lasts at most 3600 s");
+}
+
+ocp::VelocityProfile scenarioProfile(const std::string& scenario, const std::vector<ocp::VelocityProfile::Knot>& knots,
+                                     double timeScale) {
+  std::vector<ocp::VelocityProfile::Knot> k = scenario == "custom" ? knots : ocp::VelocityProfile::named(scenario).knots();
+  for (auto& knot : k) knot.t *= timeScale;
+  return ocp::VelocityProfile(k);
+}
+
+void WalkConfig::validate() const {
+  using robot::config::require;
+  const auto isNamed = [](const std::string& n) { return n == "forward" || n == "s-curve" || n == "stand" || n == "turn"; };
+  require(scenario == "offline" || isNamed(scenario) || scenario == "custom", "scenario", scenario,
+          "forward, s-curve, stand, turn, custom or offline");
+  require(isNamed(offlineScenario), "offline_scenario", offlineScenario, "forward, s-curve, stand or turn");
+  validateScenario(scenario == "offline" ? offlineScenario : scenario, knots, timeScale);
   require(duration >= 0.0 && duration <= 3600.0, "duration", duration, "in [0, 3600] s");
   const ocp::VelocityProfile reference = profile();
-  require(reference.duration() <= 3600.0, "time_scale", timeScale, "such that the scenario lasts at most 3600 s");
   controller.validate();
   sim.validate();
   if (controller.gait == "static") {
@@ -54,10 +75,7 @@ void WalkConfig::validate() const {
 }
 
 ocp::VelocityProfile WalkConfig::profile() const {
-  std::vector<ocp::VelocityProfile::Knot> k =
-      scenario == "custom" ? knots : ocp::VelocityProfile::named(scenario == "offline" ? offlineScenario : scenario).knots();
-  for (auto& knot : k) knot.t *= timeScale;
-  return ocp::VelocityProfile(k);
+  return scenarioProfile(scenario == "offline" ? offlineScenario : scenario, knots, timeScale);
 }
 
 namespace {
@@ -67,15 +85,6 @@ namespace {
 Vector3 headingVelocity(const Matrix3& R, const Vector3& vWorld, const Vector3& wWorld) {
   const double yaw = std::atan2(R(1, 0), R(0, 0)), c = std::cos(yaw), s = std::sin(yaw);
   return {c * vWorld.x() + s * vWorld.y(), -s * vWorld.x() + c * vWorld.y(), wWorld.z()};
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? (1.0 - f) * v[i] + f * v[i + 1] : v[i];
 }
 
 double component(const ocp::VelocityProfile::Knot& k, int c) { return c == 0 ? k.vx : c == 1 ? k.vy : k.wz; }
@@ -117,28 +126,9 @@ std::string describeCommand(const std::array<ComponentTracking, 3>& tracking) {
   return text.empty() ? "standing still" : text;
 }
 
-class File {
- public:
-  explicit File(const std::string& path) : f_(std::fopen(path.c_str(), "w")) {
-    if (!f_) throw std::runtime_error("cannot write '" + path + "'");
-  }
-  ~File() {
-    if (f_) std::fclose(f_);
-  }
-  std::FILE* get() const { return f_; }
-  void flush() const { std::fflush(f_); }
-
- private:
-  std::FILE* f_;
-};
-
 void writeSummary(const WalkSummary& s, const std::string& path, const std::string& command, const std::string& error) {
   File f(path);
-  auto q = [](const std::string& t) {
-    std::string o = "\"";
-    for (char c : t) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-    return o + "\"";
-  };
+  const auto q = quote;
   const auto& st = s.stats;
   std::string tracking = "{";
   const char* names[3] = {"vx", "vy", "wz"};
@@ -236,19 +226,8 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
     s.holdStart = s.tracking[lead].holdStart, s.holdEnd = s.tracking[lead].holdEnd;
   }
 
-  {
-    File meta(outDir + "/metadata.json");
-    const std::time_t now = std::time(nullptr);
-    char date[32];
-    std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-    std::string cmd;
-    for (char c : command) cmd += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-    std::fprintf(meta.get(),
-                 "{\n  \"tool\": \"solo12_control\",\n  \"version\": \"%s\",\n  \"date\": \"%s\",\n  \"command\": \"%s\",\n"
-                 "  \"mpc\": \"%s\",\n  \"files\": [\"config.yaml\", \"timeseries.csv\", \"mpc.csv\", \"summary.json\", "
-                 "\"velocities.svg\", \"top_view.svg\", \"replay.html\"]\n}\n",
-                 SOLO_VERSION, date, cmd.c_str(), s.mpc.c_str());
-  }
+  writeMetadata(outDir, command, s.mpc,
+                {"config.yaml", "timeseries.csv", "mpc.csv", "summary.json", "velocities.svg", "top_view.svg", "replay.html"});
   if (!std::filesystem::exists(replayBundlePath())) {  // before anything runs, not after
     throw std::runtime_error("the replay page's script '" + replayBundlePath() + "' is missing (built from viewer/ with npm)");
   }
@@ -411,20 +390,12 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
 
   // the solver log
   std::vector<double> solve, solveModel;
-  {
-    File mpc(outDir + "/mpc.csv");
-    std::fprintf(mpc.get(), "t,available_t,source,primary_status,primary_ok,late,injected,iterations,primary_model_s,"
-                            "backup_model_s,primary_wall_s,backup_wall_s,backup_injected,friction_violation_N,kinematic_violation_m2\n");
-    for (const wbc::MpcRecord& m : controller.mpcLog()) {
-      std::fprintf(mpc.get(), "%.3f,%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%.4g,%.4g\n", m.time, m.available,
-                   wbc::toString(m.source), m.primaryStatus, m.primaryOk, m.primaryLate, m.injected, m.iterations,
-                   m.primaryModelSeconds, m.backupModelSeconds, m.primarySeconds, m.backupSeconds, m.backupInjected,
-                   m.frictionViolation, m.kinematicViolation);
-      if (!m.injected) solve.push_back(m.primarySeconds), solveModel.push_back(m.primaryModelSeconds);
-      if (m.source == wbc::PlanSource::Primary) {  // the primary solver's own plans (a fallback plan is the DDP's)
-        s.plannedFrictionViolation = std::max(s.plannedFrictionViolation, m.frictionViolation);
-        s.plannedKinematicViolation = std::max(s.plannedKinematicViolation, m.kinematicViolation);
-      }
+  writeMpcLog(controller.mpcLog(), outDir + "/mpc.csv");
+  for (const wbc::MpcRecord& m : controller.mpcLog()) {
+    if (!m.injected) solve.push_back(m.primarySeconds), solveModel.push_back(m.primaryModelSeconds);
+    if (m.source == wbc::PlanSource::Primary) {  // the primary solver's own plans (a fallback plan is the DDP's)
+      s.plannedFrictionViolation = std::max(s.plannedFrictionViolation, m.frictionViolation);
+      s.plannedKinematicViolation = std::max(s.plannedKinematicViolation, m.kinematicViolation);
     }
   }
   s.solveMedian = percentile(solve, 0.5), s.solveP99 = percentile(solve, 0.99);

@@ -191,6 +191,37 @@ bool decode(const std::uint8_t* data, std::size_t n, SensorPacket& out, std::str
   return true;
 }
 
+const char* refusalKind(const std::string& why) {
+  const auto starts = [&why](const char* prefix) { return why.rfind(prefix, 0) == 0; };
+  if (starts("size")) return "size";
+  if (starts("not a Solo-12")) return "magic";
+  if (starts("protocol version")) return "version";
+  if (starts("packet type")) return "type";
+  if (starts("payload length")) return "length";
+  if (starts("checksum")) return "checksum";
+  return "value";
+}
+
+void RefusalCounts::add(const char* kind) {
+  for (std::size_t i = 0; i < kKinds.size(); ++i) {
+    if (std::strcmp(kKinds[i], kind) == 0) ++count[i];
+  }
+}
+
+long RefusalCounts::total() const {
+  long n = 0;
+  for (long c : count) n += c;
+  return n;
+}
+
+std::string RefusalCounts::json() const {
+  std::string s = "{";
+  for (std::size_t i = 0; i < kKinds.size(); ++i) {
+    s += (i ? ", \"" : "\"") + std::string(kKinds[i]) + "\": " + std::to_string(count[i]);
+  }
+  return s + "}";
+}
+
 bool SequenceFilter::accept(std::uint16_t session, std::uint32_t index) {
   if (started_ && (session != session_ || static_cast<std::int32_t>(index - last_) <= 0)) {
     ++refused_;

@@ -349,12 +349,16 @@ void Controller::step(robot::RobotInterface& robotInterface) {
           m.jobPending = m.inFlight = true;
           m.requestTick = m.tick;
           m.cv.notify_all();
-          if (m.planNode < 0) m.cv.wait(lock, [&m] { return m.resultReady; });  // the first plan is waited for
+          // the first plan is waited for in simulation; on the wall clock the tick never blocks (the
+          // robot holds its stance until the plan arrives, below)
+          if (m.planNode < 0 && !m.wallClock) m.cv.wait(lock, [&m] { return m.resultReady; });
         }
       }
     }
-    if (config_.mpcMode == "thread" && m.inFlight) {
-      std::unique_lock<std::mutex> lock(m.mutex);
+    std::unique_lock<std::mutex> lock(m.mutex, std::defer_lock);
+    // on the wall clock the tick never waits for the MPC thread (which has the normal scheduler's
+    // priority, so a lock it holds could be held up): a busy lock is tried again at the next tick
+    if (config_.mpcMode == "thread" && m.inFlight && (m.wallClock ? lock.try_lock() : (lock.lock(), true))) {
       bool takeUp = m.resultReady;
       if (!m.wallClock && m.planNode >= 0) {
         // model timing: the plan arrives when its modelled compute time (primary, then backup) has passed
@@ -379,7 +383,11 @@ void Controller::step(robot::RobotInterface& robotInterface) {
 
     if (r.mode == Mode::Walk) {
       r.planAge = m.planNode < 0 ? -1 : m.node - m.planNode;
-      if (r.planAge < 0 || r.planAge >= config_.ocp.horizon) {
+      if (r.planAge < 0 && m.inFlight && m.node < config_.ocp.horizon) {
+        r.mode = Mode::Hold;  // the first plan is being solved (wall clock): stand, every foot down
+        r.contacts = {true, true, true, true};
+        ++stats_.firstPlanTicks;
+      } else if (r.planAge < 0 || r.planAge >= config_.ocp.horizon) {
         ++stats_.planExhausted;
         enterDamping("no valid MPC plan for " + std::to_string(config_.ocp.dt * (r.planAge < 0 ? 0 : r.planAge)) + " s");
       }
@@ -428,7 +436,7 @@ void Controller::step(robot::RobotInterface& robotInterface) {
       enterDamping("feed-forward torque " + std::to_string(peak) + " N·m over the limit");
     }
   } else if (r.mode == Mode::Hold) {
-    const double ramp = m.holdTicks > 0 ? std::min(1.0, static_cast<double>(m.tick + 1) / m.holdTicks) : 1.0;
+    const double ramp = m.holdTicks > 0 ? std::min(1.0, static_cast<double>(m.tick + 1) / static_cast<double>(m.holdTicks)) : 1.0;
     cmd.q = m.qInit;
     cmd.v.setZero();
     cmd.tau = ramp * m.standingTau;

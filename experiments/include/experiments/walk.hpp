@@ -17,6 +17,13 @@ namespace experiments {
 /// The shipped configs (walk.yaml, sweeps/): robot::solo12::dataDirectory()/experiments/configs.
 inline std::string configsDirectory() { return robot::solo12::dataDirectory() + "/experiments/configs"; }
 
+/// The reference of a scenario: a named one (forward | s-curve | stand | turn, ocp::VelocityProfile::named)
+/// or `knots` (custom), knot times × timeScale.
+ocp::VelocityProfile scenarioProfile(const std::string& scenario, const std::vector<ocp::VelocityProfile::Knot>& knots,
+                                     double timeScale);
+/// Throws robot::config::ConfigError naming the key (scenario, knots, time_scale) of a bad scenario.
+void validateScenario(const std::string& scenario, const std::vector<ocp::VelocityProfile::Knot>& knots, double timeScale);
+
 /// A run: the scenario, the controller and the simulation. Strict YAML (unknown keys are errors);
 /// defaults in experiments/configs/walk.yaml.
 struct WalkConfig {

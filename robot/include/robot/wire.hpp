@@ -56,6 +56,22 @@ void encode(const SensorPacket& p, SensorBytes& out);
 bool decode(const std::uint8_t* data, std::size_t n, CommandPacket& out, std::string* why = nullptr);
 bool decode(const std::uint8_t* data, std::size_t n, SensorPacket& out, std::string* why = nullptr);
 
+/// The kind of a refusal reason of decode(): "size", "magic", "version", "type", "length", "checksum"
+/// or "value" (a flag, a non-finite value or a negative gain), for the counters.
+const char* refusalKind(const std::string& why);
+
+/// Packets one end refused, by kind: refusalKind()'s, "session" (another session's) and "stale" (not
+/// newer than the last accepted: late, reordered or replayed).
+struct RefusalCounts {
+  static constexpr std::array<const char*, 9> kKinds = {"size",     "magic", "version", "type", "length",
+                                                        "checksum", "value", "session", "stale"};
+  std::array<long, 9> count{};
+  void add(const char* kind);
+  long total() const;
+  /// {"size": 0, ...} for the run summaries.
+  std::string json() const;
+};
+
 /// Refuses stale and replayed packets: accepts an index only if newer than the last accepted one
 /// (modulo 2³², within half the range), and only of its session. Counts what it refused.
 class SequenceFilter {

@@ -166,6 +166,7 @@ struct ControllerStats {
   int mpcUpdates = 0, primaryFailures = 0, lateSolves = 0, injectedFaults = 0, injectedBackupFaults = 0;
   int ddpFallbacks = 0, shiftedFallbacks = 0, planExhausted = 0, skippedUpdates = 0;  ///< skipped: worker busy
   int qpFailures = 0;
+  int firstPlanTicks = 0;     ///< walking ticks spent standing while the first plan was solved (wall clock, thread mode)
   std::string dampingReason;  ///< why the damping mode was entered ("" if never)
 };
 

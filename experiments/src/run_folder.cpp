@@ -1,0 +1,56 @@
+#include "run_folder.hpp"
+
+#include <algorithm>
+#include <ctime>
+#include <stdexcept>
+
+namespace experiments::detail {
+
+File::File(const std::string& path) : f_(std::fopen(path.c_str(), "w")) {
+  if (!f_) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+File::~File() { std::fclose(f_); }
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? (1.0 - f) * v[i] + f * v[i + 1] : v[i];
+}
+
+std::string quote(const std::string& text) {
+  std::string o = "\"";
+  for (char c : text) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return o + "\"";
+}
+
+void writeMetadata(const std::string& outDir, const std::string& command, const std::string& mpc,
+                   const std::vector<std::string>& files) {
+  File meta(outDir + "/metadata.json");
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  std::string list;
+  for (const std::string& f : files) list += (list.empty() ? "" : ", ") + quote(f);
+  std::fprintf(meta.get(),
+               "{\n  \"tool\": \"solo12_control\",\n  \"version\": \"%s\",\n  \"date\": \"%s\",\n  \"command\": %s,\n"
+               "  \"mpc\": %s,\n  \"files\": [%s]\n}\n",
+               SOLO_VERSION, date, quote(command).c_str(), quote(mpc).c_str(), list.c_str());
+}
+
+void writeMpcLog(const std::vector<wbc::MpcRecord>& log, const std::string& path) {
+  File mpc(path);
+  std::fprintf(mpc.get(), "t,available_t,source,primary_status,primary_ok,late,injected,iterations,primary_model_s,"
+                          "backup_model_s,primary_wall_s,backup_wall_s,backup_injected,friction_violation_N,kinematic_violation_m2\n");
+  for (const wbc::MpcRecord& m : log) {
+    std::fprintf(mpc.get(), "%.3f,%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%.4g,%.4g\n", m.time, m.available,
+                 wbc::toString(m.source), m.primaryStatus, m.primaryOk, m.primaryLate, m.injected, m.iterations,
+                 m.primaryModelSeconds, m.backupModelSeconds, m.primarySeconds, m.backupSeconds, m.backupInjected,
+                 m.frictionViolation, m.kinematicViolation);
+  }
+}
+
+}  // namespace experiments::detail

@@ -1,0 +1,35 @@
+#pragma once
+// What solo12_walk's and solo12_run's run folders share (private to the experiments library).
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "wbc/controller.hpp"
+
+namespace experiments::detail {
+
+/// A file written with stdio; throws naming the path if it cannot be opened.
+class File {
+ public:
+  explicit File(const std::string& path);
+  ~File();
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  std::FILE* get() const { return f_; }
+  void flush() const { std::fflush(f_); }
+
+ private:
+  std::FILE* f_;
+};
+
+/// The p-quantile (0–1) by linear interpolation; 0 for no samples.
+double percentile(std::vector<double> v, double p);
+/// A JSON string literal.
+std::string quote(const std::string& text);
+/// metadata.json: tool, version, date (UTC), command, MPC and the folder's files.
+void writeMetadata(const std::string& outDir, const std::string& command, const std::string& mpc,
+                   const std::vector<std::string>& files);
+/// mpc.csv: one row per MPC update of the controller's log.
+void writeMpcLog(const std::vector<wbc::MpcRecord>& log, const std::string& path);
+
+}  // namespace experiments::detail
