@@ -194,7 +194,7 @@ void writeTiming(const RunSummary& s, const std::vector<double>& t, const std::v
     for (int b = 0; b < kHistogramBins; ++b) std::fprintf(f.get(), "%.6f,%ld\n", b * kHistogramBin, s.periodHistogram[b]);
   }
   SvgFigure fig(900, 260);
-  auto& h = fig.addPanel("tick period histogram — " + title, "period between wake-ups (ms)", "ticks (log10)");
+  auto& h = fig.addPanel("tick period histogram — " + title, "period between wake-ups (ms; the last bin: 3 ms or more)", "ticks (log10)");
   SvgFigure::Series bars{"ticks per 10 µs", "#1f77b4", {}, {}};
   for (int b = 0; b < kHistogramBins; ++b) {  // a step outline of the bars
     const double y = s.periodHistogram[b] > 0 ? std::log10(static_cast<double>(s.periodHistogram[b])) : NAN;
