@@ -116,8 +116,10 @@ void SvgFigure::write(const std::string& path) const {
           svg << "<circle cx=\"" << X(s.x[i]) << "\" cy=\"" << Y(s.y[i]) << "\" r=\"3\" fill=\"none\" stroke=\"" << s.color
               << "\" stroke-width=\"1.5\"/>\n";
         }
-        svg << "<circle cx=\"" << left + pw - 177 << "\" cy=\"" << legendY - 4 << "\" r=\"3\" fill=\"none\" stroke=\""
-            << s.color << "\" stroke-width=\"1.5\"/>";
+        if (!s.label.empty()) {
+          svg << "<circle cx=\"" << left + pw - 177 << "\" cy=\"" << legendY - 4 << "\" r=\"3\" fill=\"none\" stroke=\""
+              << s.color << "\" stroke-width=\"1.5\"/>";
+        }
       } else {
         const std::string open = "<polyline fill=\"none\" stroke=\"" + s.color + "\" stroke-width=\"1.5\"" +
                                  (s.dashed ? " stroke-dasharray=\"6,4\"" : "") + " points=\"";
@@ -130,10 +132,14 @@ void SvgFigure::write(const std::string& path) const {
             svg << "\"/>\n" << open;  // a break in the line
           }
         }
-        svg << "\"/>\n<line x1=\"" << left + pw - 190 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << left + pw - 165
-            << "\" y2=\"" << legendY - 4 << "\" stroke=\"" << s.color << "\" stroke-width=\"2\""
-            << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>";
+        svg << "\"/>\n";
+        if (!s.label.empty()) {
+          svg << "<line x1=\"" << left + pw - 190 << "\" y1=\"" << legendY - 4 << "\" x2=\"" << left + pw - 165
+              << "\" y2=\"" << legendY - 4 << "\" stroke=\"" << s.color << "\" stroke-width=\"2\""
+              << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>";
+        }
       }
+      if (s.label.empty()) continue;  // (an unlabelled series, e.g. a confidence bound: not in the legend)
       svg << "<text x=\"" << left + pw - 160 << "\" y=\"" << legendY << "\">" << escape(s.label) << "</text>\n";
       legendY += 16;
     }

@@ -84,9 +84,10 @@ static Sweep parseSweep(const YAML::Node& node, const std::string& source) {
   s.name = node["name"].as<std::string>();
   if (node["description"]) s.description = node["description"].as<std::string>();
   if (node["figures"]) s.figures = node["figures"].as<std::string>();
-  const std::vector<std::string> figureSets = {"none", "reproduction", "compensation", "penalty", "robustness"};
+  const std::vector<std::string> figureSets = {"none", "reproduction", "compensation", "penalty", "robustness", "binding"};
   if (std::find(figureSets.begin(), figureSets.end(), s.figures) == figureSets.end()) {
-    throw ConfigError(source + ": key 'figures' = " + s.figures + ": must be none, reproduction, compensation, penalty or robustness");
+    throw ConfigError(source + ": key 'figures' = " + s.figures +
+                      ": must be none, reproduction, compensation, penalty, robustness or binding");
   }
   const YAML::Node base = node["base"] ? node["base"] : YAML::Node(YAML::NodeType::Map);
   // the grid's cartesian product, each point times each case
@@ -104,24 +105,62 @@ static Sweep parseSweep(const YAML::Node& node, const std::string& source) {
       s.axes.push_back(key);
     }
   }
-  std::vector<YAML::Node> cases;
+  // cases: a list of mappings, or named groups of them whose product is taken (each case of the first
+  // group with each of the second, ...): coupled overrides on two independent axes
+  // cases: a list of mappings, or named groups of them whose product is taken (each case of the first
+  // group with each of the second, ...): coupled overrides on independent axes. A case's `_label` names it
+  // in the merged table (column case_GROUP); it is not a config key.
+  struct Case {
+    YAML::Node overrides{YAML::NodeType::Map};
+    std::vector<std::pair<std::string, std::string>> labels;
+  };
+  std::vector<Case> cases(1);
   if (node["cases"]) {
-    if (!node["cases"].IsSequence()) throw ConfigError(source + ": key 'cases': expected a list of mappings");
-    for (const auto& c : node["cases"]) {
-      if (!c.IsMap()) throw ConfigError(source + ": key 'cases': every case is a mapping of key paths to values");
-      cases.push_back(c);
-      for (const auto& kv : c) {
-        const std::string key = kv.first.as<std::string>();
-        if (std::find(s.axes.begin(), s.axes.end(), key) == s.axes.end()) s.axes.push_back(key);
+    const YAML::Node& given = node["cases"];
+    std::vector<std::pair<std::string, YAML::Node>> groups;
+    if (given.IsSequence()) {
+      groups.emplace_back("cases", given);
+    } else if (given.IsMap()) {
+      for (const auto& kv : given) groups.emplace_back(kv.first.as<std::string>(), kv.second);
+    } else {
+      throw ConfigError(source + ": key 'cases': expected a list of mappings, or named groups of such lists");
+    }
+    for (const auto& [name, list] : groups) {
+      const std::string where = given.IsSequence() ? "cases" : "cases." + name;
+      if (!list.IsSequence() || list.size() == 0) {
+        throw ConfigError(source + ": key '" + where + "': expected a non-empty list of mappings");
       }
+      std::vector<Case> product;
+      for (const Case& before : cases) {
+        for (const auto& c : list) {
+          if (!c.IsMap()) throw ConfigError(source + ": key '" + where + "': every case is a mapping of key paths to values");
+          Case merged{YAML::Clone(before.overrides), before.labels};
+          std::string label;
+          for (const auto& kv : c) {
+            const std::string key = kv.first.as<std::string>();
+            if (key == "_label") continue;
+            if (static_cast<const YAML::Node&>(merged.overrides)[key]) {
+              throw ConfigError(source + ": key '" + where + "." + key + "' is set by another group too");
+            }
+            merged.overrides[key] = kv.second;
+            if (std::find(s.axes.begin(), s.axes.end(), key) == s.axes.end()) s.axes.push_back(key);
+            if (!c["_label"]) label += (label.empty() ? "" : ", ") + key + "=" + scalarText(kv.second);
+          }
+          if (c["_label"]) label = c["_label"].as<std::string>();
+          merged.labels.emplace_back(name, label);
+          product.push_back(merged);
+        }
+      }
+      cases = product;
     }
   }
-  if (cases.empty()) cases.push_back(YAML::Node(YAML::NodeType::Map));
   std::vector<std::size_t> index(grid.size(), 0);
   std::map<std::string, int> used;
   for (;;) {
-    for (const YAML::Node& c : cases) {
+    for (const Case& group : cases) {
+      const YAML::Node& c = group.overrides;
       SweepRun run;
+      run.labels = group.labels;
       for (std::size_t a = 0; a < grid.size(); ++a) run.overrides.emplace_back(grid[a].first, scalarText(grid[a].second[index[a]]));
       for (const auto& kv : c) run.overrides.emplace_back(kv.first.as<std::string>(), scalarText(kv.second));
       YAML::Node config = YAML::Clone(base);

@@ -68,6 +68,36 @@ cases: [{controller.ocp.friction_weight: 1}, {controller.ocp.friction_weight: 10
   EXPECT_EQ(c.duration, 1.0);
 }
 
+TEST(Sweep, NamedCaseGroupsMultiplyAndLabelTheirCases) {
+  const Sweep s = parse(R"(
+name: groups
+grid: {sim.noise.seed: [1, 2]}
+cases:
+  floor:
+    - {_label: icy, sim.ground.lateral_friction: 0.1, controller.ocp.mu: 0.1}
+    - {sim.ground.lateral_friction: 0.5}
+  mpc:
+    - {_label: hard, controller.solver: ipopt}
+    - {_label: penalty, controller.solver: ddp}
+    - {_label: heavy penalty, controller.solver: ddp, controller.ocp.friction_weight: 100}
+)");
+  ASSERT_EQ(s.runs.size(), 2u * 2u * 3u);
+  const auto& r = s.runs[5];  // seed 1, the second floor, the heavy penalty
+  EXPECT_EQ(r.labels, (std::vector<std::pair<std::string, std::string>>{{"floor", "sim.ground.lateral_friction=0.5"},
+                                                                        {"mpc", "heavy penalty"}}));
+  const auto c = robot::config::parse<experiments::WalkConfig>(r.config);
+  EXPECT_DOUBLE_EQ(c.sim.ground.lateralFriction, 0.5);
+  EXPECT_DOUBLE_EQ(c.controller.ocp.frictionWeight, 100.0);
+  EXPECT_EQ(c.sim.noise.seed, 1);
+  EXPECT_EQ(s.runs[0].labels[0].second, "icy");
+  EXPECT_EQ(robot::config::parse<experiments::WalkConfig>(s.runs[6].config).sim.noise.seed, 2);
+  EXPECT_NE(errorOf("name: x\ncases: {a: [{controller.solver: ddp}], b: [{controller.solver: ipopt}]}\n")
+                .find("key 'cases.b.controller.solver' is set by another group too"),
+            std::string::npos);
+  EXPECT_NE(errorOf("name: x\ncases: {a: []}\n").find("key 'cases.a': expected a non-empty list"), std::string::npos);
+  EXPECT_NE(errorOf("name: x\ncases: {a: [{_label: z, controler.solver: ddp}]}\n").find("controler"), std::string::npos);
+}
+
 TEST(Sweep, BadSweepsAreNamed) {
   EXPECT_NE(errorOf("name: t\ngird: {}\n").find("unknown key 'gird'"), std::string::npos);
   EXPECT_NE(errorOf("base: {}\n").find("'name' is required"), std::string::npos);
@@ -145,6 +175,7 @@ TEST_P(ShippedExperiment, RunsShortAndItsNotebookDrawsItsFigures) {
   if (s.figures == "compensation") figures = {"fig4-compensation-paper", "fig4-compensation-per-foot"};
   if (s.figures == "penalty") figures = {"constraint-vs-penalty"};
   if (s.figures == "robustness") figures = {"robustness"};
+  if (s.figures == "binding") figures = {"binding"};
   for (const std::string& f : figures) {
     EXPECT_TRUE(fs::exists(out + "/" + f + ".png")) << f << ".png (the notebook)";
     EXPECT_TRUE(fs::exists(out + "/" + f + ".svg")) << f << ".svg (the experiment command)";
@@ -156,7 +187,8 @@ TEST_P(ShippedExperiment, RunsShortAndItsNotebookDrawsItsFigures) {
 
 INSTANTIATE_TEST_SUITE_P(Sweeps, ShippedExperiment,
                          ::testing::Values("reproduction", "compensation", "constraint-vs-penalty", "robustness",
-                                           "payload-and-friction", "offline", "wbc-forms"),
+                                           "payload-and-friction", "offline", "wbc-forms", "binding-friction",
+                                           "binding-speed", "binding-push"),
                          [](const auto& p) {
                            std::string n = p.param;
                            for (char& c : n) c = c == '-' ? '_' : c;

@@ -98,7 +98,8 @@ TEST(UdpRobot, ConnectsSendsCommandsAndKeepsTheNewestAcceptedSensorPacket) {
   JointCommand cmd = JointCommand::damping(0.2);
   cmd.q[5] = 0.7;
   robot.send(cmd);
-  const wire::CommandPacket p = board.receiveCommand();
+  wire::CommandPacket p = board.receiveCommand();
+  for (int i = 0; i < 100 && !p.enable; ++i) p = board.receiveCommand();  // (connect()'s extra disabled requests first)
   EXPECT_TRUE(p.enable);
   EXPECT_FLOAT_EQ(static_cast<float>(p.command.q[5]), 0.7f);
   EXPECT_FLOAT_EQ(static_cast<float>(p.command.kd[0]), 0.2f);

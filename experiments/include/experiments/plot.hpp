@@ -9,7 +9,8 @@ namespace experiments {
 /// from the data (with 5 % margin) unless `equalAspect` (top views: one metre is as long on both axes).
 class SvgFigure {
  public:
-  /// A line through the points (broken where a coordinate is not finite), or markers at them.
+  /// A line through the points (broken where a coordinate is not finite), or markers at them; an empty
+  /// label keeps it out of the legend.
   struct Series {
     std::string label, color;
     std::vector<double> x, y;

@@ -14,16 +14,19 @@ namespace experiments {
 struct SweepRun {
   std::string id;
   std::vector<std::pair<std::string, std::string>> overrides;
+  std::vector<std::pair<std::string, std::string>> labels;  ///< case group → the case's label (its `_label`)
   std::string config;
 };
 
 /// A sweep file:
 ///   name: reproduction
 ///   description: ...
-///   figures: reproduction      # which figure set draws it: reproduction | compensation | penalty | robustness | none
+///   figures: reproduction      # which figure set draws it: reproduction | compensation | penalty | robustness | binding | none
 ///   base: {scenario: forward, controller: {...}}   # a walk config (experiments/configs/walk.yaml)
 ///   grid: {scenario: [forward, s-curve], controller.solver: [ddp, ipopt]}  # the cartesian product ...
 ///   cases: [{controller.variant: linear}, ...]                             # ... times these (default: one empty case)
+///   cases: {floor: [{_label: slippery, ...}, ...], mpc: [...]}  # or named groups: every case of one with every
+///                                                               # case of the next; `_label` names a case (column case_floor)
 /// Every run's config is checked strictly before anything runs (an unknown key names the run and the key).
 struct Sweep {
   std::string name, description, figures = "none";
