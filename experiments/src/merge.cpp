@@ -297,6 +297,7 @@ const std::vector<std::pair<std::string, std::string>> kBindingMetrics = {
     {"friction_violation_applied_N", "applied (Bullet) cone violation (N)"},
     {"friction_violation_planned_N", "planned cone violation (N)"},
     {"kinematic_violation_planned_m2", "planned kinematic violation (m²)"},
+    {"kinematic_violation_applied_m2", "applied (Bullet) kinematic violation (m²)"},
     {"rms_forward_mps", "v_x RMS error (m/s)"},
     {"torque_p99_Nm", "torque p99 (N·m)"},
     {"solve_model_s_median", "modelled solve median (ms)"}};
@@ -375,7 +376,7 @@ void bindingFigures(const std::vector<RunInfo>& runs, const std::string& out) {
       if (c.n == 0) continue;
       md << "| " << g << " | " << m << (best.count(g) && best[g] == m ? " (best DDP here)" : "") << " | " << c.n << " | "
          << c.survived << "/" << c.n << " " << interval(c.rate, 2).substr(interval(c.rate, 2).find(' ') + 1) << " |";
-      for (const auto& [key, name] : kBindingMetrics) md << " " << interval(c.metric.at(key), key == "kinematic_violation_planned_m2" ? 4 : 3) << " |";
+      for (const auto& [key, name] : kBindingMetrics) md << " " << interval(c.metric.at(key), key.rfind("kinematic", 0) == 0 ? 4 : 3) << " |";
       md << "\n";
     }
   }

@@ -150,7 +150,7 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                "  \"oscillation_forward_mps\": %.5f,\n  \"oscillation_roll_rad\": %.5f,\n  \"oscillation_pitch_rad\": %.5f,\n"
                "  \"min_height_m\": %.4f,\n  \"peak_torque_Nm\": %.4f,\n  \"torque_p99_Nm\": %.4f,\n  \"peak_feed_forward_Nm\": %.4f,\n"
                "  \"slip_per_step_m\": %.6f,\n  \"friction_violation_applied_N\": %.5f,\n  \"friction_violation_planned_N\": %.3g,\n"
-               "  \"kinematic_violation_planned_m2\": %.3g,\n"
+               "  \"kinematic_violation_planned_m2\": %.3g,\n  \"kinematic_violation_applied_m2\": %.3g,\n"
                "  \"solve_s\": {\"median\": %.6f, \"p99\": %.6f, \"max\": %.6f},\n"
                "  \"solve_model_s\": {\"median\": %.6f, \"p99\": %.6f},\n"
                "  \"plan_deviation_m\": %.4f,\n  \"plan_deviation_end_m\": %.4f,\n  \"wall_s\": %.3f,\n  \"real_time_factor\": %.3f,\n"
@@ -161,7 +161,7 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                q(s.dampingReason).c_str(), s.walkedSeconds, s.distance, s.holdStart, s.holdEnd, s.rmsForward,
                s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll, s.oscillationPitch, s.minHeight,
                s.peakTorque, s.torqueP99, s.peakFeedForward, s.slipPerStep, s.frictionViolation, s.plannedFrictionViolation,
-               s.plannedKinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.solveModelMedian, s.solveModelP99, s.planDeviation, s.planDeviationEnd, s.wallSeconds, s.realTimeFactor,
+               s.plannedKinematicViolation, s.kinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.solveModelMedian, s.solveModelP99, s.planDeviation, s.planDeviationEnd, s.wallSeconds, s.realTimeFactor,
                st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.injectedBackupFaults, st.ddpFallbacks, st.shiftedFallbacks,
                st.planExhausted, st.skippedUpdates, st.qpFailures);
 }
@@ -250,6 +250,10 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   // foot slip: the contact point of each foot sphere (a radius below its centre) sliding while in contact
   robot::Data truth(model);
   const auto footIds = robot::solo12::footFrameIds(model);
+  // the kinematic limit on Bullet's truth, as the OCP writes it: the shoulders about the MPC's state
+  // point (the base-fixed point at the nominal CoM) turned by the yaw, the foothold at the OCP's ground height
+  const ocp::RobotConstants constants = ocp::RobotConstants::fromModel(model, robot::solo12::qInit());
+  const double dLim = config.controller.ocp.kinematicLimit, groundHeight = config.controller.ocp.footholdHeight;
   double slip = 0.0;
   int stancePhases = 0;
   std::array<bool, 4> wasInContact{};
@@ -307,7 +311,15 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
               std::max({s.frictionViolation, std::abs(fi.x()) - mu * fi.z(), std::abs(fi.y()) - mu * fi.z()});
         }
         robot::forwardKinematics(model, truth, gt.q, gt.v);
+        const Vector3 point = position + R * constants.comInBase;
+        const double cy = std::cos(rpy.z()), sy = std::sin(rpy.z());
         for (int i = 0; i < 4; ++i) {
+          if (gt.footContact[i]) {
+            const Vector3& sh = constants.shoulders[i];
+            const Vector3 shoulder = point + Vector3(cy * sh.x() - sy * sh.y(), sy * sh.x() + cy * sh.y(), sh.z());
+            const Vector3 foot(truth.oMf[footIds[i]].p.x(), truth.oMf[footIds[i]].p.y(), groundHeight);
+            s.kinematicViolation = std::max(s.kinematicViolation, (shoulder - foot).squaredNorm() - dLim * dLim);
+          }
           if (gt.footContact[i]) {
             const robot::Motion m = robot::frameVelocity(model, truth, footIds[i], robot::ReferenceFrame::LOCAL_WORLD_ALIGNED);
             const Vector3 contactPoint = m.v + m.w.cross(Vector3(0, 0, -robot::solo12::kFootRadius));

@@ -15,15 +15,15 @@ UdpRobot::UdpRobot(const LinkConfig& config, double controlPeriod, std::uint16_t
   checkEndpoint(board_);
 }
 
-void UdpRobot::sendPacket(const JointCommand& cmd, bool enable, wire::CommandBytes& buffer) {
+bool UdpRobot::sendPacket(const JointCommand& cmd, bool enable, wire::CommandBytes& buffer) {
   wire::CommandPacket p;
   p.session = session_;
-  p.index = ++index_;
+  p.index = ++index_;  // atomic: the watchdog's packets and the tick's share one sequence
   p.enable = enable;
   p.timeoutMs = static_cast<std::uint8_t>(config_.commandTimeoutMs);
   p.command = cmd;
   wire::encode(p, buffer);
-  if (!socket_.sendTo(board_, buffer.data(), buffer.size())) ++stats_.sendFailures;
+  return socket_.sendTo(board_, buffer.data(), buffer.size());
 }
 
 void UdpRobot::connect(const std::atomic<bool>* stop) {
@@ -35,7 +35,7 @@ void UdpRobot::connect(const std::atomic<bool>* stop) {
       throw std::runtime_error("no sensor packet from the board at " + board_.str() + " within " +
                                std::to_string(config_.connectTimeout) + " s (is solo12_board_emulator or the board running?)");
     }
-    sendPacket(disabled_, false, sendBuffer_);
+    if (!sendPacket(disabled_, false, sendBuffer_)) ++stats_.sendFailures;
     next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt_));
     std::this_thread::sleep_until(next);
   }
@@ -85,19 +85,10 @@ const SensorData& UdpRobot::read() {
 
 void UdpRobot::send(const JointCommand& cmd) {
   checkCommand(cmd);
-  sendPacket(cmd, true, sendBuffer_);
+  if (!sendPacket(cmd, true, sendBuffer_)) ++stats_.sendFailures;
   ++stats_.commandsSent;
 }
 
-void UdpRobot::sendDisable() {
-  wire::CommandPacket p;  // its own buffer: may run beside send()
-  p.session = session_;
-  p.index = ++index_;
-  p.enable = false;
-  p.timeoutMs = static_cast<std::uint8_t>(config_.commandTimeoutMs);
-  p.command = disabled_;
-  wire::encode(p, disableBuffer_);
-  socket_.sendTo(board_, disableBuffer_.data(), disableBuffer_.size());
-}
+void UdpRobot::sendDisable() { sendPacket(disabled_, false, disableBuffer_); }  // its own buffer: may run beside send()
 
 }  // namespace robot

@@ -188,7 +188,7 @@ TEST_P(ShippedExperiment, RunsShortAndItsNotebookDrawsItsFigures) {
 INSTANTIATE_TEST_SUITE_P(Sweeps, ShippedExperiment,
                          ::testing::Values("reproduction", "compensation", "constraint-vs-penalty", "robustness",
                                            "payload-and-friction", "offline", "wbc-forms", "binding-friction",
-                                           "binding-speed", "binding-push"),
+                                           "binding-speed", "binding-push", "binding-kinematic", "binding-noise"),
                          [](const auto& p) {
                            std::string n = p.param;
                            for (char& c : n) c = c == '-' ? '_' : c;

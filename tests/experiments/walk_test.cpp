@@ -592,3 +592,24 @@ TEST(WalkConfig, NonFiniteAndOutOfRangeNumbersAreRefusedNamingTheKey) {
   EXPECT_NE(error("controller: {wbc: {ik: stacked}}\n").find("ik' = stacked"), std::string::npos);
   EXPECT_NE(error("controller: {ocp: {heuristic: raibert}}\n").find("heuristic' = raibert"), std::string::npos);
 }
+
+// The kinematic limit measured on Bullet's feet (the OCP's expression on the truth): at 1 m/s with the
+// limit tightened to 0.205 m, the DDP's penalty lets the real feet exceed it about three times as far as
+// Ipopt's hard limit does (0.021 against 0.0067 m² in the binding-kinematic study); at the default limit
+// the two are close.
+TEST(ClosedLoop, TheKinematicLimitIsMeasuredOnBulletsFeetAndTheHardLimitHoldsThemCloser) {
+  WalkConfig config = custom({{0.0, 0.0, 0.0, 0.0}, {2.0, 1.0, 0.0, 0.0}, {5.0, 1.0, 0.0, 0.0}, {7.0, 0.0, 0.0, 0.0}});
+  config.controller.ocp.kinematicLimit = 0.205;
+  config.controller.solver = "ddp";
+  const WalkSummary penalty = walk(config, "tight-kinematic-ddp");
+  config.controller.solver = "ipopt";
+  const WalkSummary hard = walk(config, "tight-kinematic-ipopt");
+  ASSERT_FALSE(penalty.fell || hard.fell);
+  std::printf("applied kinematic violation at d_lim 0.205 m: DDP %.4f, Ipopt %.4f m² (planned %.4f, %.4f)\n",
+              penalty.kinematicViolation, hard.kinematicViolation, penalty.plannedKinematicViolation,
+              hard.plannedKinematicViolation);
+  EXPECT_GT(penalty.kinematicViolation, 0.01);
+  EXPECT_LT(hard.kinematicViolation, 0.5 * penalty.kinematicViolation);
+  EXPECT_LT(hard.plannedKinematicViolation, 1e-4);
+  EXPECT_GT(penalty.plannedKinematicViolation, 0.01);
+}

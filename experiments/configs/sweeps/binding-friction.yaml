@@ -4,7 +4,7 @@
 name: binding-friction
 description: >-
   Forward scenario at 0.25 × its time (to 0.8 m/s with accelerations near 1.2 m/s²) on floors of
-  friction 0.08 to 0.3, the MPC and the WBC told the true value (or, in the last two regimes, twice the
+  friction 0.08 to 0.8, the MPC and the WBC told the true value (or, in the last two regimes, twice the
   true value); Ipopt with the hard friction pyramid against DDP with its penalty at 0.1 ×, 1 × and
   10 × the default weights, and at the default weights with Ipopt's compute (120 iterations, 5 ms
   modelled); four sensor-noise seeds per cell: survival, slip, cone violation planned and applied,
@@ -24,6 +24,8 @@ cases:
     - {_label: "mu 0.15", sim.ground.lateral_friction: 0.15, controller.ocp.mu: 0.15, controller.wbc.mu: 0.15}
     - {_label: "mu 0.2", sim.ground.lateral_friction: 0.2, controller.ocp.mu: 0.2, controller.wbc.mu: 0.2}
     - {_label: "mu 0.3", sim.ground.lateral_friction: 0.3, controller.ocp.mu: 0.3, controller.wbc.mu: 0.3}
+    - {_label: "mu 0.5", sim.ground.lateral_friction: 0.5, controller.ocp.mu: 0.5, controller.wbc.mu: 0.5}
+    - {_label: "mu 0.8", sim.ground.lateral_friction: 0.8, controller.ocp.mu: 0.8, controller.wbc.mu: 0.8}
     - {_label: "mu 0.1 told 0.2", sim.ground.lateral_friction: 0.1, controller.ocp.mu: 0.2, controller.wbc.mu: 0.2}
     - {_label: "mu 0.15 told 0.3", sim.ground.lateral_friction: 0.15, controller.ocp.mu: 0.3, controller.wbc.mu: 0.3}
   mpc:

@@ -92,6 +92,9 @@ struct WalkSummary {
   double slipPerStep = 0.0;         ///< mean horizontal slide of the feet's contact points per stance phase in Bullet (m)
   double frictionViolation = 0.0;   ///< largest (|f_t| − μ f_n)⁺ of the applied (Bullet) foot forces, μ of the MPC (N)
   double plannedFrictionViolation = 0.0, plannedKinematicViolation = 0.0;  ///< of the primary solver's plans used (N, m²)
+  /// largest ‖shoulder − foot‖² − d_lim² of the feet in contact in Bullet, the OCP's shoulders about the
+  /// base-fixed nominal-CoM point, the feet at the OCP's ground height (m²; 0: never beyond the limit)
+  double kinematicViolation = 0.0;
   double solveMedian = 0.0, solveP99 = 0.0, solveMax = 0.0;  ///< primary solver wall time per update (s)
   double solveModelMedian = 0.0, solveModelP99 = 0.0;        ///< its declared (time_model) compute time (s)
   double wallSeconds = 0.0, realTimeFactor = 0.0;

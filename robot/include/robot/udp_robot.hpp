@@ -82,7 +82,7 @@ class UdpRobot final : public RobotInterface {
 
  private:
   bool drain();  // true if a new packet was accepted
-  void sendPacket(const JointCommand& cmd, bool enable, wire::CommandBytes& buffer);
+  bool sendPacket(const JointCommand& cmd, bool enable, wire::CommandBytes& buffer);  // false: the kernel refused it
 
   LinkConfig config_;
   double dt_;
