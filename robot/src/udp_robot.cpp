@@ -12,7 +12,6 @@ UdpRobot::UdpRobot(const LinkConfig& config, double controlPeriod, std::uint16_t
   if (!(dt_ > 0.0)) throw std::invalid_argument("UdpRobot: control period " + std::to_string(dt_) + " s");
   why_.reserve(128);
   disabled_ = JointCommand::damping(0.0);
-  checkEndpoint(board_);
 }
 
 bool UdpRobot::sendPacket(const JointCommand& cmd, bool enable, wire::CommandBytes& buffer) {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 #include "robot/config.hpp"
@@ -32,6 +33,11 @@ struct LinkConfig {
   }
   void validate() const {
     config::require(boardPort > 0 && boardPort <= 65535, "board_port", boardPort, "in [1, 65535]");
+    try {
+      checkEndpoint({boardHost, boardPort});
+    } catch (const std::runtime_error& e) {
+      throw config::ConfigError("key 'board_host' = " + boardHost + ": " + e.what());
+    }
     config::require(localPort >= 0 && localPort <= 65535, "local_port", localPort, "in [0, 65535]");
     config::require(commandTimeoutMs >= 1 && commandTimeoutMs <= 255, "command_timeout_ms", commandTimeoutMs,
                     "in [1, 255] ms (the board must time out: 0, never, is not allowed here)");

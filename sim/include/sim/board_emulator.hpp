@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -43,8 +44,12 @@ struct BoardConfig {
     v("sim", sim);
   }
   void validate() const {
-    robot::checkEndpoint({host, port});
     require(port >= 0 && port <= 65535, "port", port, "in [0, 65535] (0: any free port)");
+    try {
+      robot::checkEndpoint({host, port});
+    } catch (const std::runtime_error& e) {
+      throw robot::config::ConfigError("key 'host' = " + host + ": " + e.what());
+    }
     require(latency >= 0.0 && latency <= 1.0, "latency", latency, "in [0, 1] s");
     require(jitter >= 0.0 && jitter <= 1.0, "jitter", jitter, "in [0, 1] s");
     require(loss >= 0.0 && loss < 1.0, "loss", loss, "in [0, 1)");
