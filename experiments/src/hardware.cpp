@@ -271,14 +271,12 @@ RunSummary runOnRobot(const RunConfig& config, const std::string& outDir, const 
       row.period = k > 0 ? wake - previousWake : dt;
       row.wakeLatency = wake - due, row.compute = end - wake, row.sensorAge = link.sensorAge();
       const robot::BaseEstimate& e = r.estimate;
-      const robot::Vector3 rpy = e.rpy;
-      const double c = std::cos(rpy.z()), sn = std::sin(rpy.z());
-      const Vector3& v = e.linearVelocityWorld;
-      const double wz = (e.orientation * e.angularVelocity).z();
+      const robot::Matrix3 R = e.orientation.toRotationMatrix();
+      const Vector3 v = detail::headingVelocity(R, e.linearVelocityWorld, R * e.angularVelocity);
       row.reference = {r.reference.vx, r.reference.vy, r.reference.wz};
-      row.velocity = {c * v.x() + sn * v.y(), -sn * v.x() + c * v.y(), wz};
+      row.velocity = {v.x(), v.y(), v.z()};
       row.position = {e.q[0], e.q[1], e.q[2]};
-      row.rpy = {rpy.x(), rpy.y(), rpy.z()};
+      row.rpy = {e.rpy.x(), e.rpy.y(), e.rpy.z()};
       row.contacts = r.contacts;
       for (int j = 0; j < 12; ++j) {
         row.q[j] = static_cast<float>(e.q[7 + j]), row.qCommand[j] = static_cast<float>(r.command.q[j]);
@@ -286,7 +284,6 @@ RunSummary runOnRobot(const RunConfig& config, const std::string& outDir, const 
       }
       series.push(row);
       tickTime.push_back(r.time), period.push_back(row.period), compute.push_back(row.compute), latency.push_back(row.wakeLatency);
-      if (k > 0) ++s.periodHistogram[std::min<long>(kHistogramBins - 1, std::lround(std::floor(row.period / kHistogramBin)))];
       if (end > due + dt) ++s.overruns;
       previousWake = wake;
       ++s.ticks;
@@ -323,8 +320,10 @@ RunSummary runOnRobot(const RunConfig& config, const std::string& outDir, const 
   s.link = link.stats();
   s.stats = controller.stats();
   if (s.dampingReason.empty()) s.dampingReason = s.stats.dampingReason;
-  s.period = stats(period), s.compute = stats(compute), s.wakeLatency = stats(latency);
-  if (!period.empty()) s.period = stats(std::vector<double>(period.begin() + 1, period.end()));
+  // periods between wake-ups: from the second tick on (the first has none)
+  const std::vector<double> measured(period.begin() + std::min<std::size_t>(1, period.size()), period.end());
+  for (double p : measured) ++s.periodHistogram[std::min<std::size_t>(kHistogramBins - 1, static_cast<std::size_t>(p / kHistogramBin))];
+  s.period = stats(measured), s.compute = stats(compute), s.wakeLatency = stats(latency);
   s.rmsForward = walkTicks > 0 ? std::sqrt(sumSquared / static_cast<double>(walkTicks)) : 0.0;
   std::vector<double> solve;
   for (const wbc::MpcRecord& m : controller.mpcLog()) solve.push_back(m.primarySeconds);

@@ -252,7 +252,6 @@ void robustnessFigures(const std::vector<RunInfo>& runs, const std::string& out)
   fig.write(out + "/robustness.svg");
 }
 
-
 // ---- where constraints bind: outcomes per regime and MPC over seeds, with 95 % confidence intervals ----
 
 /// Student's t at 97.5 % for n − 1 degrees of freedom (normal beyond 30).
@@ -364,6 +363,11 @@ void bindingFigures(const std::vector<RunInfo>& runs, const std::string& out) {
     else std::snprintf(b, sizeof b, "%.*f [%.*f, %.*f]", digits, e.mean, digits, e.low, digits, e.high);
     return std::string(b);
   };
+  const auto number2 = [](double x) {
+    char b[16];
+    std::snprintf(b, sizeof b, "%.2f", x);
+    return std::string(b);
+  };
   std::ofstream md(out + "/binding.md");
   md << "| regime | MPC | runs | survived (95 % CI) |";
   for (const auto& [key, name] : kBindingMetrics) md << " " << name << " |";
@@ -375,7 +379,7 @@ void bindingFigures(const std::vector<RunInfo>& runs, const std::string& out) {
       const Cell& c = table[g][m];
       if (c.n == 0) continue;
       md << "| " << g << " | " << m << (best.count(g) && best[g] == m ? " (best DDP here)" : "") << " | " << c.n << " | "
-         << c.survived << "/" << c.n << " " << interval(c.rate, 2).substr(interval(c.rate, 2).find(' ') + 1) << " |";
+         << c.survived << "/" << c.n << " [" << number2(c.rate.low) << ", " << number2(c.rate.high) << "] |";
       for (const auto& [key, name] : kBindingMetrics) md << " " << interval(c.metric.at(key), key.rfind("kinematic", 0) == 0 ? 4 : 3) << " |";
       md << "\n";
     }

@@ -1,6 +1,7 @@
 #include "run_folder.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <ctime>
 #include <stdexcept>
 
@@ -11,6 +12,11 @@ File::File(const std::string& path) : f_(std::fopen(path.c_str(), "w")) {
 }
 
 File::~File() { std::fclose(f_); }
+
+robot::Vector3 headingVelocity(const robot::Matrix3& R, const robot::Vector3& vWorld, const robot::Vector3& wWorld) {
+  const double yaw = std::atan2(R(1, 0), R(0, 0)), c = std::cos(yaw), s = std::sin(yaw);
+  return {c * vWorld.x() + s * vWorld.y(), -s * vWorld.x() + c * vWorld.y(), wWorld.z()};
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;

@@ -22,6 +22,9 @@ class File {
   std::FILE* f_;
 };
 
+/// Planar velocity (forward, lateral, yaw rate) in the heading frame of a base with orientation R and
+/// world linear and angular velocity.
+robot::Vector3 headingVelocity(const robot::Matrix3& R, const robot::Vector3& vWorld, const robot::Vector3& wWorld);
 /// The p-quantile (0–1) by linear interpolation; 0 for no samples.
 double percentile(std::vector<double> v, double p);
 /// A JSON string literal.

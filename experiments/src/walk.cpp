@@ -24,6 +24,7 @@
 namespace experiments {
 
 using detail::File;
+using detail::headingVelocity;
 using detail::percentile;
 using detail::quote;
 using detail::writeMetadata;
@@ -79,13 +80,6 @@ ocp::VelocityProfile WalkConfig::profile() const {
 }
 
 namespace {
-
-/// Planar velocity (forward, lateral, yaw rate) in the heading frame of a base with orientation R and
-/// world linear and angular velocity.
-Vector3 headingVelocity(const Matrix3& R, const Vector3& vWorld, const Vector3& wWorld) {
-  const double yaw = std::atan2(R(1, 0), R(0, 0)), c = std::cos(yaw), s = std::sin(yaw);
-  return {c * vWorld.x() + s * vWorld.y(), -s * vWorld.x() + c * vWorld.y(), wWorld.z()};
-}
 
 double component(const ocp::VelocityProfile::Knot& k, int c) { return c == 0 ? k.vx : c == 1 ? k.vy : k.wz; }
 
@@ -250,10 +244,13 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   // foot slip: the contact point of each foot sphere (a radius below its centre) sliding while in contact
   robot::Data truth(model);
   const auto footIds = robot::solo12::footFrameIds(model);
-  // the kinematic limit on Bullet's truth, as the OCP writes it: the shoulders about the MPC's state
-  // point (the base-fixed point at the nominal CoM) turned by the yaw, the foothold at the OCP's ground height
-  const ocp::RobotConstants constants = ocp::RobotConstants::fromModel(model, robot::solo12::qInit());
-  const double dLim = config.controller.ocp.kinematicLimit, groundHeight = config.controller.ocp.footholdHeight;
+  // the kinematic limit on Bullet's truth, as the OCP writes it (its shoulders about the MPC's state
+  // point, the base-fixed point at the nominal CoM; the foot at the OCP's foothold height)
+  const ocp::CentroidalFormulation ocpGeometry(config.controller.ocp,
+                                               ocp::RobotConstants::fromModel(model, robot::solo12::qInit()),
+                                               ocp::Variant::Nonlinear);
+  const double dLim = config.controller.ocp.kinematicLimit;
+  ocp::StateVector mpcState = ocp::StateVector::Zero(ocpGeometry.nx());
   double slip = 0.0;
   int stancePhases = 0;
   std::array<bool, 4> wasInContact{};
@@ -311,16 +308,14 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
               std::max({s.frictionViolation, std::abs(fi.x()) - mu * fi.z(), std::abs(fi.y()) - mu * fi.z()});
         }
         robot::forwardKinematics(model, truth, gt.q, gt.v);
-        const Vector3 point = position + R * constants.comInBase;
-        const double cy = std::cos(rpy.z()), sy = std::sin(rpy.z());
+        mpcState.head<3>() = position + R * ocpGeometry.robot().comInBase;
+        mpcState[5] = rpy.z();
         for (int i = 0; i < 4; ++i) {
           if (gt.footContact[i]) {
-            const Vector3& sh = constants.shoulders[i];
-            const Vector3 shoulder = point + Vector3(cy * sh.x() - sy * sh.y(), sy * sh.x() + cy * sh.y(), sh.z());
-            const Vector3 foot(truth.oMf[footIds[i]].p.x(), truth.oMf[footIds[i]].p.y(), groundHeight);
-            s.kinematicViolation = std::max(s.kinematicViolation, (shoulder - foot).squaredNorm() - dLim * dLim);
-          }
-          if (gt.footContact[i]) {
+            Vector3 foot = truth.oMf[footIds[i]].p;
+            foot.z() = config.controller.ocp.footholdHeight;
+            const double excess = (ocpGeometry.shoulder(i, mpcState) - foot).squaredNorm() - dLim * dLim;
+            s.kinematicViolation = std::max(s.kinematicViolation, excess);
             const robot::Motion m = robot::frameVelocity(model, truth, footIds[i], robot::ReferenceFrame::LOCAL_WORLD_ALIGNED);
             const Vector3 contactPoint = m.v + m.w.cross(Vector3(0, 0, -robot::solo12::kFootRadius));
             slip += contactPoint.head<2>().norm() * dt;

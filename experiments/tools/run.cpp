@@ -56,16 +56,7 @@ int main(int argc, char** argv) {
   }
   try {
     auto config = robot::config::load<experiments::RunConfig>(configPath);
-    auto number = [](const std::string& flag, const std::string& text) {
-      std::size_t used = 0;
-      double x = 0.0;
-      try {
-        x = std::stod(text, &used);
-      } catch (const std::exception&) {
-      }
-      if (used == 0 || used != text.size()) throw robot::config::ConfigError(flag + " '" + text + "' is not a number");
-      return x;
-    };
+    const auto number = robot::config::commandLineNumber;
     if (!board.empty()) {
       const std::size_t colon = board.rfind(':');
       if (colon == std::string::npos) throw robot::config::ConfigError("--board '" + board + "': expected HOST:PORT");

@@ -10,7 +10,6 @@ UdpRobot::UdpRobot(const LinkConfig& config, double controlPeriod, std::uint16_t
       board_{config.boardHost, config.boardPort} {
   config_.validate();
   if (!(dt_ > 0.0)) throw std::invalid_argument("UdpRobot: control period " + std::to_string(dt_) + " s");
-  why_.reserve(128);
   disabled_ = JointCommand::damping(0.0);
 }
 
@@ -47,16 +46,17 @@ bool UdpRobot::drain() {
   for (;;) {
     const long n = socket_.receive(receiveBuffer_.data(), receiveBuffer_.size());
     if (n < 0) break;
-    if (!wire::decode(receiveBuffer_.data(), static_cast<std::size_t>(n), packet_, &why_)) {
-      stats_.refused.add(wire::refusalKind(why_));
+    wire::Refusal kind;
+    if (!wire::decode(receiveBuffer_.data(), static_cast<std::size_t>(n), packet_, nullptr, &kind)) {
+      stats_.refused.add(kind);
       continue;
     }
     if (packet_.session != session_) {
-      stats_.refused.add("session");
+      stats_.refused.add(wire::Refusal::Session);
       continue;
     }
     if (!filter_.accept(packet_.session, packet_.index)) {
-      stats_.refused.add("stale");
+      stats_.refused.add(wire::Refusal::Stale);
       continue;
     }
     const auto now = Clock::now();

@@ -82,29 +82,42 @@ void seal(std::uint8_t* begin, std::size_t total) {
   w.put<std::uint32_t>(crc32(begin, total - kCrcBytes));
 }
 
-bool fail(std::string* why, const std::string& reason) {
-  if (why) *why = reason;
+/// A refusal: its kind, and its reason in words only if asked (`reason` builds it).
+template <class Reason>
+bool fail(std::string* why, Refusal* kind, Refusal k, Reason&& reason) {
+  if (kind) *kind = k;
+  if (why) *why = reason();
   return false;
 }
 
 /// The checks every packet passes before its payload is read.
-bool check(const std::uint8_t* data, std::size_t n, PacketType type, std::size_t expected, std::string* why) {
+bool check(const std::uint8_t* data, std::size_t n, PacketType type, std::size_t expected, std::string* why, Refusal* kind) {
   if (n != expected) {
-    return fail(why, "size " + std::to_string(n) + " bytes, expected " + std::to_string(expected));
+    return fail(why, kind, Refusal::Size,
+                [&] { return "size " + std::to_string(n) + " bytes, expected " + std::to_string(expected); });
   }
   Reader r{data};
-  if (r.get<std::uint32_t>() != kMagic) return fail(why, "not a Solo-12 packet (magic)");
+  if (r.get<std::uint32_t>() != kMagic) return fail(why, kind, Refusal::Magic, [] { return std::string("not a Solo-12 packet (magic)"); });
   const std::uint16_t version = r.get<std::uint16_t>();
   if (version != kVersion) {
-    return fail(why, "protocol version " + std::to_string(version) + ", this side speaks " + std::to_string(kVersion));
+    return fail(why, kind, Refusal::Version, [&] {
+      return "protocol version " + std::to_string(version) + ", this side speaks " + std::to_string(kVersion);
+    });
   }
   const std::uint8_t t = r.get<std::uint8_t>();
-  if (t != static_cast<std::uint8_t>(type)) return fail(why, "packet type " + std::to_string(t) + " where " +
-                                                                  std::to_string(static_cast<int>(type)) + " was expected");
+  if (t != static_cast<std::uint8_t>(type)) {
+    return fail(why, kind, Refusal::Type, [&] {
+      return "packet type " + std::to_string(t) + " where " + std::to_string(static_cast<int>(type)) + " was expected";
+    });
+  }
   r.get<std::uint8_t>();
-  if (r.get<std::uint16_t>() != expected - kHeaderBytes - kCrcBytes) return fail(why, "payload length");
+  if (r.get<std::uint16_t>() != expected - kHeaderBytes - kCrcBytes) {
+    return fail(why, kind, Refusal::Length, [] { return std::string("payload length"); });
+  }
   Reader c{data + n - kCrcBytes};
-  if (c.get<std::uint32_t>() != crc32(data, n - kCrcBytes)) return fail(why, "checksum (CRC-32) mismatch");
+  if (c.get<std::uint32_t>() != crc32(data, n - kCrcBytes)) {
+    return fail(why, kind, Refusal::Checksum, [] { return std::string("checksum (CRC-32) mismatch"); });
+  }
   return true;
 }
 
@@ -140,14 +153,14 @@ void encode(const SensorPacket& p, SensorBytes& out) {
   seal(out.data(), out.size());
 }
 
-bool decode(const std::uint8_t* data, std::size_t n, CommandPacket& out, std::string* why) {
-  if (!check(data, n, PacketType::Command, kCommandBytes, why)) return false;
+bool decode(const std::uint8_t* data, std::size_t n, CommandPacket& out, std::string* why, Refusal* kind) {
+  if (!check(data, n, PacketType::Command, kCommandBytes, why, kind)) return false;
   Reader r{data + kHeaderBytes};
   CommandPacket p;
   p.session = r.get<std::uint16_t>();
   p.index = r.get<std::uint32_t>();
   const std::uint8_t enable = r.get<std::uint8_t>();
-  if (enable > 1) return fail(why, "enable flag " + std::to_string(enable));
+  if (enable > 1) return fail(why, kind, Refusal::Value, [&] { return "enable flag " + std::to_string(enable); });
   p.enable = enable == 1;
   p.timeoutMs = r.get<std::uint8_t>();
   const char* names[5] = {"q", "v", "tau", "kp", "kd"};
@@ -156,16 +169,17 @@ bool decode(const std::uint8_t* data, std::size_t n, CommandPacket& out, std::st
     r.joints(*fields[f]);
     for (int j = 0; j < 12; ++j) {
       const double x = (*fields[f])[j];
-      if (!std::isfinite(x)) return fail(why, std::string(names[f]) + "[" + std::to_string(j) + "] is not finite");
-      if (f >= 3 && x < 0.0) return fail(why, std::string(names[f]) + "[" + std::to_string(j) + "] is negative");
+      const auto field = [&] { return std::string(names[f]) + "[" + std::to_string(j) + "]"; };
+      if (!std::isfinite(x)) return fail(why, kind, Refusal::Value, [&] { return field() + " is not finite"; });
+      if (f >= 3 && x < 0.0) return fail(why, kind, Refusal::Value, [&] { return field() + " is negative"; });
     }
   }
   out = p;
   return true;
 }
 
-bool decode(const std::uint8_t* data, std::size_t n, SensorPacket& out, std::string* why) {
-  if (!check(data, n, PacketType::Sensor, kSensorBytes, why)) return false;
+bool decode(const std::uint8_t* data, std::size_t n, SensorPacket& out, std::string* why, Refusal* kind) {
+  if (!check(data, n, PacketType::Sensor, kSensorBytes, why, kind)) return false;
   Reader r{data + kHeaderBytes};
   SensorPacket p;
   p.session = r.get<std::uint16_t>();
@@ -173,7 +187,7 @@ bool decode(const std::uint8_t* data, std::size_t n, SensorPacket& out, std::str
   p.lastCommandIndex = r.get<std::uint32_t>();
   p.packetLoss = r.get<std::uint16_t>();
   const std::uint8_t enabled = r.get<std::uint8_t>(), timedOut = r.get<std::uint8_t>();
-  if (enabled > 1 || timedOut > 1) return fail(why, "status flags");
+  if (enabled > 1 || timedOut > 1) return fail(why, kind, Refusal::Value, [] { return std::string("status flags"); });
   p.enabled = enabled == 1, p.timedOut = timedOut == 1;
   p.sensors.time = r.real64();
   r.joints(p.sensors.q);
@@ -185,27 +199,10 @@ bool decode(const std::uint8_t* data, std::size_t n, SensorPacket& out, std::str
   for (int i = 0; i < 3; ++i) p.sensors.accelerometer[i] = r.real();
   if (!std::isfinite(p.sensors.time) || !p.sensors.q.allFinite() || !p.sensors.v.allFinite() ||
       !p.sensors.imuOrientation.coeffs().allFinite() || !p.sensors.gyro.allFinite() || !p.sensors.accelerometer.allFinite()) {
-    return fail(why, "a non-finite sensor value");
+    return fail(why, kind, Refusal::Value, [] { return std::string("a non-finite sensor value"); });
   }
   out = p;
   return true;
-}
-
-const char* refusalKind(const std::string& why) {
-  const auto starts = [&why](const char* prefix) { return why.rfind(prefix, 0) == 0; };
-  if (starts("size")) return "size";
-  if (starts("not a Solo-12")) return "magic";
-  if (starts("protocol version")) return "version";
-  if (starts("packet type")) return "type";
-  if (starts("payload length")) return "length";
-  if (starts("checksum")) return "checksum";
-  return "value";
-}
-
-void RefusalCounts::add(const char* kind) {
-  for (std::size_t i = 0; i < kKinds.size(); ++i) {
-    if (std::strcmp(kKinds[i], kind) == 0) ++count[i];
-  }
 }
 
 long RefusalCounts::total() const {

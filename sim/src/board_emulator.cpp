@@ -27,7 +27,6 @@ BoardEmulator::BoardEmulator(const robot::Model& model, const BoardConfig& confi
   config_.validate();
   inbound_.reserve(kQueueCapacity);
   outbound_.reserve(kQueueCapacity);
-  why_.reserve(128);
   applied_ = robot::JointCommand::damping(config_.dampingKd);
 }
 
@@ -52,6 +51,15 @@ void BoardEmulator::schedule(std::vector<Datagram>& queue, double now, const std
   queue.push_back(d);
 }
 
+template <class F>
+void BoardEmulator::takeDue(std::vector<Datagram>& queue, double now, F&& use) {
+  // the due datagrams in the order they arrive at the other end (jitter reorders them), then gone
+  const auto due = std::stable_partition(queue.begin(), queue.end(), [now](const Datagram& d) { return d.due <= now; });
+  std::stable_sort(queue.begin(), due, [](const Datagram& a, const Datagram& b) { return a.due < b.due; });
+  for (auto it = queue.begin(); it != due; ++it) use(*it);
+  queue.erase(queue.begin(), due);
+}
+
 void BoardEmulator::receive(double now) {
   for (;;) {
     const long n = socket_.receive(buffer_.data(), buffer_.size(), 0.0, &from_);
@@ -64,21 +72,22 @@ void BoardEmulator::receive(double now) {
 void BoardEmulator::handle(const Datagram& d, double now, bool& badFromPeer) {
   const bool fromPeer = state_ != BoardState::Idle && d.from.host == peer_.host && d.from.port == peer_.port;
   wire::CommandPacket p;  // a truncated datagram (over 512 bytes) fails decode's size check before any read
-  if (!wire::decode(d.bytes.data(), static_cast<std::size_t>(d.size), p, &why_)) {
-    stats_.refused.add(wire::refusalKind(why_));
+  wire::Refusal kind;
+  if (!wire::decode(d.bytes.data(), static_cast<std::size_t>(d.size), p, nullptr, &kind)) {
+    stats_.refused.add(kind);
     badFromPeer = badFromPeer || fromPeer;
     return;
   }
   // a timed-out session is over (its robot has sagged: a late command must not stiffen it again)
   const bool newSession = state_ == BoardState::Idle || (state_ == BoardState::TimedOut && p.session != session_);
   if (!newSession && (p.session != session_ || state_ == BoardState::TimedOut)) {
-    stats_.refused.add("session");
+    stats_.refused.add(wire::Refusal::Session);
     return;
   }
   if (newSession) filter_.reset();
   const std::uint32_t previous = filter_.last();
   if (!filter_.accept(p.session, p.index)) {
-    stats_.refused.add("stale");
+    stats_.refused.add(wire::Refusal::Stale);
     return;
   }
   if (newSession) {
@@ -100,12 +109,8 @@ void BoardEmulator::handle(const Datagram& d, double now, bool& badFromPeer) {
 void BoardEmulator::cycle(double now) {
   ++stats_.cycles;
   receive(now);
-  // the due datagrams in the order they arrive at the board
-  const auto due = std::stable_partition(inbound_.begin(), inbound_.end(), [now](const Datagram& d) { return d.due <= now; });
-  std::stable_sort(inbound_.begin(), due, [](const Datagram& a, const Datagram& b) { return a.due < b.due; });
   bool badFromPeer = false;
-  for (auto it = inbound_.begin(); it != due; ++it) handle(*it, now, badFromPeer);
-  inbound_.erase(inbound_.begin(), due);
+  takeDue(inbound_, now, [&](const Datagram& d) { handle(d, now, badFromPeer); });
 
   if (state_ == BoardState::Enabled && timeoutMs_ > 0 && now - lastValid_ > 1e-3 * timeoutMs_ + 1e-9) {
     state_ = BoardState::TimedOut;
@@ -116,11 +121,7 @@ void BoardEmulator::cycle(double now) {
 
   const bool enabled = state_ == BoardState::Enabled && !badFromPeer;
   if (state_ == BoardState::Enabled && badFromPeer) ++stats_.badPacketCycles;
-  if (enabled) {
-    applied_ = command_.command;
-  } else {
-    applied_ = robot::JointCommand::damping(config_.dampingKd);
-  }
+  applied_ = enabled ? command_.command : robot::JointCommand::damping(config_.dampingKd);
   simulation_.send(applied_);
   if (enabled) {
     ++stats_.enabledCycles;
@@ -148,12 +149,9 @@ void BoardEmulator::sendSensors(double now) {
   wire::SensorBytes bytes;
   wire::encode(p, bytes);
   if (delivered(rng_, stats_.droppedOut)) schedule(outbound_, now, bytes.data(), static_cast<long>(bytes.size()), peer_);
-  const auto due = std::stable_partition(outbound_.begin(), outbound_.end(), [now](const Datagram& d) { return d.due <= now; });
-  std::stable_sort(outbound_.begin(), due, [](const Datagram& a, const Datagram& b) { return a.due < b.due; });
-  for (auto it = outbound_.begin(); it != due; ++it) {
-    if (socket_.sendTo(it->from, it->bytes.data(), static_cast<std::size_t>(it->size))) ++stats_.sensorsSent;
-  }
-  outbound_.erase(outbound_.begin(), due);
+  takeDue(outbound_, now, [this](const Datagram& d) {
+    if (socket_.sendTo(d.from, d.bytes.data(), static_cast<std::size_t>(d.size))) ++stats_.sensorsSent;
+  });
 }
 
 }  // namespace sim

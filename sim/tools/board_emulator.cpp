@@ -33,9 +33,7 @@ double percentile(std::vector<double> v, double p) {
 
 int main(int argc, char** argv) {
   std::string configPath = robot::solo12::dataDirectory() + "/sim/configs/emulator.yaml", out = "runs/board-emulator";
-  std::string port, latency, jitter, loss, seed;
-  double duration = 0.0;
-  int priority = 70;
+  std::string port, latency, jitter, loss, seed, duration, priority;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -54,50 +52,40 @@ int main(int argc, char** argv) {
           "  --duration S    stop after S s of board time (default 0: at SIGINT / SIGTERM)\n"
           "  --priority P    SCHED_FIFO priority when permitted (default 70; 0: normal scheduler)\n"
           "  --out DIR       truth.csv (Bullet ground truth every 10 ms) and summary.json (default %s)\n"
-          "It prints 'listening on HOST:PORT' when ready. Exit status 0, or 1 on an error, 2 on bad arguments.\n",
+          "It prints 'listening on HOST:PORT' when ready. Exit status 0; 1 on an error or a bad value; 2 on an unknown\n"
+          "argument.\n",
           configPath.c_str(), out.c_str());
       return 0;
     }
-    std::string duration_, priority_;
     std::string* target = a == "--config" ? &configPath : a == "--port" ? &port : a == "--latency-ms" ? &latency
                         : a == "--jitter-ms" ? &jitter : a == "--loss" ? &loss : a == "--seed" ? &seed
-                        : a == "--duration" ? &duration_ : a == "--priority" ? &priority_ : a == "--out" ? &out : nullptr;
+                        : a == "--duration" ? &duration : a == "--priority" ? &priority : a == "--out" ? &out : nullptr;
     if (!target || i + 1 >= argc) {
       std::fprintf(stderr, kUsage, argv[0]);
       std::fprintf(stderr, "(unknown or incomplete argument '%s'; --help for more)\n", a.c_str());
       return 2;
     }
     *target = argv[++i];
-    try {
-      if (!duration_.empty()) duration = std::stod(duration_);
-      if (!priority_.empty()) priority = std::stoi(priority_);
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "error: %s %s is not a number\n", a.c_str(), argv[i]);
-      return 2;
-    }
   }
   try {
     auto config = robot::config::load<sim::BoardConfig>(configPath);
-    auto number = [](const std::string& flag, const std::string& text) {
-      try {
-        return std::stod(text);
-      } catch (const std::exception&) {
-        throw robot::config::ConfigError(flag + " " + text + " is not a number");
-      }
-    };
+    const auto number = robot::config::commandLineNumber;
     if (!port.empty()) config.port = static_cast<int>(number("--port", port));
     if (!latency.empty()) config.latency = 1e-3 * number("--latency-ms", latency);
     if (!jitter.empty()) config.jitter = 1e-3 * number("--jitter-ms", jitter);
     if (!loss.empty()) config.loss = number("--loss", loss);
     if (!seed.empty()) config.seed = static_cast<int>(number("--seed", seed));
     config.validate();
-    if (!(duration >= 0.0)) throw robot::config::ConfigError("--duration " + std::to_string(duration) + ": must be >= 0 s");
+    const double seconds = duration.empty() ? 0.0 : number("--duration", duration);
+    const int rtPriority = priority.empty() ? 70 : static_cast<int>(number("--priority", priority));
+    if (seconds < 0.0) throw robot::config::ConfigError("--duration " + duration + ": must be >= 0 s");
+    if (rtPriority < 0 || rtPriority > 99) throw robot::config::ConfigError("--priority " + priority + ": must be in [0, 99]");
 
     std::filesystem::create_directories(out);
     robot::config::save(config, out + "/config.yaml");
     const robot::Model model = robot::solo12::loadModel();
     sim::BoardEmulator board(model, config);
-    const robot::realtime::Status rt = robot::realtime::setUp(true, priority);
+    const robot::realtime::Status rt = robot::realtime::setUp(true, rtPriority);
     std::FILE* truth = std::fopen((out + "/truth.csv").c_str(), "w");
     if (!truth) throw std::runtime_error("cannot write '" + out + "/truth.csv'");
     std::fprintf(truth, "t,state,x,y,z,roll,pitch,yaw,commands_accepted,refused\n");
@@ -116,7 +104,7 @@ int main(int argc, char** argv) {
     std::vector<double> compute;
     compute.reserve(1 << 20);
     sim::BoardState last = board.state();
-    while (!stopRequested && (duration <= 0.0 || k * dt < duration)) {
+    while (!stopRequested && (seconds <= 0.0 || k * dt < seconds)) {
       const double target = start + k * dt;
       double now = robot::realtime::now();
       if (now < target) {

@@ -128,10 +128,10 @@ TEST(UdpRobot, RefusesCorruptForeignAndStalePacketsAndCountsThemByKind) {
   EXPECT_FLOAT_EQ(static_cast<float>(robot.read().q[0]), 0.1f);  // none applied
   const wire::RefusalCounts& r = robot.stats().refused;
   EXPECT_EQ(r.total(), 5);
-  EXPECT_EQ(r.count[5], 1);  // checksum
-  EXPECT_EQ(r.count[7], 1);  // session
-  EXPECT_EQ(r.count[8], 2);  // stale
-  EXPECT_EQ(r.count[0], 1);  // size
+  EXPECT_EQ(r.of(wire::Refusal::Checksum), 1);
+  EXPECT_EQ(r.of(wire::Refusal::Session), 1);
+  EXPECT_EQ(r.of(wire::Refusal::Stale), 2);
+  EXPECT_EQ(r.of(wire::Refusal::Size), 1);
   EXPECT_NE(r.json().find("\"checksum\": 1"), std::string::npos);
 }
 

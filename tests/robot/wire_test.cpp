@@ -105,8 +105,14 @@ TEST(Wire, EveryCorruptedByteIsRefusedNamingWhy) {
   }
   CommandPacket out;
   std::string why;
-  EXPECT_FALSE(decode(good.data(), good.size() - 1, out, &why));
+  Refusal kind = Refusal::Stale;
+  EXPECT_FALSE(decode(good.data(), good.size() - 1, out, &why, &kind));
   EXPECT_NE(why.find("size"), std::string::npos) << why;
+  EXPECT_EQ(kind, Refusal::Size);
+  CommandBytes flipped = good;
+  flipped[100] ^= 0x04;
+  EXPECT_FALSE(decode(flipped.data(), flipped.size(), out, nullptr, &kind));
+  EXPECT_EQ(kind, Refusal::Checksum);
   SensorBytes sensor;
   encode(someSensors(), sensor);
   EXPECT_FALSE(decode(sensor.data(), sensor.size(), out, &why));  // a sensor packet is no command
@@ -121,8 +127,10 @@ TEST(Wire, AnotherVersionAndNonFiniteOrNegativeGainsAreRefused) {
   for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   CommandPacket out;
   std::string why;
-  EXPECT_FALSE(decode(b.data(), b.size(), out, &why));
+  Refusal kind = Refusal::Size;
+  EXPECT_FALSE(decode(b.data(), b.size(), out, &why, &kind));
   EXPECT_NE(why.find("protocol version 9"), std::string::npos) << why;
+  EXPECT_EQ(kind, Refusal::Version);
   CommandPacket nan = someCommand();
   nan.command.tau[4] = std::nan("");
   encode(nan, b);
@@ -131,8 +139,11 @@ TEST(Wire, AnotherVersionAndNonFiniteOrNegativeGainsAreRefused) {
   CommandPacket negative = someCommand();
   negative.command.kp[11] = -1.0;
   encode(negative, b);
-  EXPECT_FALSE(decode(b.data(), b.size(), out, &why));
+  EXPECT_FALSE(decode(b.data(), b.size(), out, &why, &kind));
   EXPECT_EQ(why, "kp[11] is negative");
+  EXPECT_EQ(kind, Refusal::Value);
+  EXPECT_FALSE(decode(b.data(), b.size(), out, nullptr, &kind));  // the kind without the words
+  EXPECT_EQ(kind, Refusal::Value);
 }
 
 TEST(Wire, StaleReplayedAndForeignPacketsAreRefusedAndCounted) {

@@ -114,7 +114,7 @@ TEST(BoardEmulator, DampsAfterTheCommandTimeoutAndOnlyANewSessionReArmsIt) {
   settle();
   board.cycle(t += 0.001);
   EXPECT_EQ(board.state(), BoardState::TimedOut);
-  EXPECT_EQ(board.stats().refused.count[7], 1);
+  EXPECT_EQ(board.stats().refused.of(wire::Refusal::Session), 1);
   Controller other(board.port());
   other.session = 6;
   other.command(0.5);  // a new session takes the board
@@ -126,7 +126,7 @@ TEST(BoardEmulator, DampsAfterTheCommandTimeoutAndOnlyANewSessionReArmsIt) {
   c.command(0.6);  // and the old one cannot take it back
   settle();
   board.cycle(t += 0.001);
-  EXPECT_EQ(board.stats().refused.count[7], 2);
+  EXPECT_EQ(board.stats().refused.of(wire::Refusal::Session), 2);
   EXPECT_DOUBLE_EQ(board.applied().q[0], static_cast<float>(0.5));
 }
 
@@ -141,7 +141,7 @@ TEST(BoardEmulator, RefusesBadStaleAndReplayedPacketsAndDampsOnABadOneFromItsPee
   c.send(bad);
   settle();
   board.cycle(0.001);
-  EXPECT_EQ(board.stats().refused.count[5], 1);
+  EXPECT_EQ(board.stats().refused.of(wire::Refusal::Checksum), 1);
   EXPECT_EQ(board.stats().badPacketCycles, 1);
   EXPECT_DOUBLE_EQ(board.applied().kp.maxCoeff(), 0.0) << "a corrupt link damps for the cycle";
   c.command(0.2);
@@ -157,7 +157,7 @@ TEST(BoardEmulator, RefusesBadStaleAndReplayedPacketsAndDampsOnABadOneFromItsPee
   settle();
   board.cycle(0.003);
   EXPECT_DOUBLE_EQ(board.applied().q[0], static_cast<float>(0.7)) << "a stranger's garbage is refused, not obeyed";
-  EXPECT_EQ(board.stats().refused.count[8], 2);
+  EXPECT_EQ(board.stats().refused.of(wire::Refusal::Stale), 2);
   EXPECT_EQ(board.stats().badPacketCycles, 1);
   EXPECT_EQ(board.stats().commandsAccepted, 3);
 }

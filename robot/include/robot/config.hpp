@@ -45,6 +45,21 @@ inline void require(bool ok, const std::string& key, const std::string& what) {
   if (!ok) throw ConfigError("key '" + key + "': must be " + what);
 }
 
+/// A command-line number: the whole of `text` read as a finite double; otherwise a ConfigError naming
+/// the option ("--loss 'x' is not a number").
+inline double commandLineNumber(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double x = std::nan("");
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(x)) {
+    throw ConfigError(option + " '" + text + "' is not a number");
+  }
+  return x;
+}
+
 namespace detail {
 
 template <class T, class = void>

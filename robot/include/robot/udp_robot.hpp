@@ -103,7 +103,6 @@ class UdpRobot final : public RobotInterface {
   Clock::time_point lastAccepted_{};
   bool connected_ = false;
   double sensorAge_ = 0.0;
-  std::string why_;
   wire::CommandBytes sendBuffer_{}, disableBuffer_{};
   JointCommand disabled_;
   std::array<std::uint8_t, 512> receiveBuffer_{};

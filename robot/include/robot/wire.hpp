@@ -51,22 +51,24 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t n);
 void encode(const CommandPacket& p, CommandBytes& out);
 void encode(const SensorPacket& p, SensorBytes& out);
 
-/// Decodes a received datagram; false (with `why`: size, magic, version, type, length, checksum or a
-/// non-finite / negative-gain value named) if it must not be applied. Never reads past n.
-bool decode(const std::uint8_t* data, std::size_t n, CommandPacket& out, std::string* why = nullptr);
-bool decode(const std::uint8_t* data, std::size_t n, SensorPacket& out, std::string* why = nullptr);
+/// Why a packet was refused: the decoder's checks (Value: a flag, a non-finite value or a negative
+/// gain), then the sequence's (Session: another session's; Stale: not newer than the last accepted —
+/// late, reordered or replayed).
+enum class Refusal : std::uint8_t { Size, Magic, Version, Type, Length, Checksum, Value, Session, Stale };
 
-/// The kind of a refusal reason of decode(): "size", "magic", "version", "type", "length", "checksum"
-/// or "value" (a flag, a non-finite value or a negative gain), for the counters.
-const char* refusalKind(const std::string& why);
+/// Decodes a received datagram; false if it must not be applied, with its kind in *kind and, if `why` is
+/// given, the check that failed in words (the field and joint of a bad value). Never reads past n, and
+/// builds no text unless asked.
+bool decode(const std::uint8_t* data, std::size_t n, CommandPacket& out, std::string* why = nullptr, Refusal* kind = nullptr);
+bool decode(const std::uint8_t* data, std::size_t n, SensorPacket& out, std::string* why = nullptr, Refusal* kind = nullptr);
 
-/// Packets one end refused, by kind: refusalKind()'s, "session" (another session's) and "stale" (not
-/// newer than the last accepted: late, reordered or replayed).
+/// Packets one end refused, by kind.
 struct RefusalCounts {
   static constexpr std::array<const char*, 9> kKinds = {"size",     "magic", "version", "type", "length",
                                                         "checksum", "value", "session", "stale"};
   std::array<long, 9> count{};
-  void add(const char* kind);
+  void add(Refusal kind) { ++count[static_cast<std::size_t>(kind)]; }
+  long of(Refusal kind) const { return count[static_cast<std::size_t>(kind)]; }
   long total() const;
   /// {"size": 0, ...} for the run summaries.
   std::string json() const;

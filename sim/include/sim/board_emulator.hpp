@@ -116,6 +116,8 @@ class BoardEmulator {
   };
   bool delivered(std::mt19937& rng, long& dropped);
   void schedule(std::vector<Datagram>& queue, double now, const std::uint8_t* data, long n, const robot::Endpoint& from);
+  template <class F>
+  void takeDue(std::vector<Datagram>& queue, double now, F&& use);
   void receive(double now);
   void handle(const Datagram& d, double now, bool& badFromPeer);
   void sendSensors(double now);
@@ -127,7 +129,6 @@ class BoardEmulator {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::vector<Datagram> inbound_, outbound_;
   std::array<std::uint8_t, 512> buffer_{};
-  std::string why_;
   robot::Endpoint from_, peer_;  // the last datagram's sender; the session's
   BoardState state_ = BoardState::Idle;
   BoardStats stats_;
