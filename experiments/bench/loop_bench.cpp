@@ -12,11 +12,12 @@
 
 namespace {
 
-void BM_ClosedLoop(benchmark::State& st, const char* solver) {
+void BM_ClosedLoop(benchmark::State& st, const char* solver, const char* ipoptStart) {
   static const robot::Model model = robot::solo12::loadModel();
   wbc::ControllerConfig config;
   config.variant = "footsteps";
   config.solver = solver;
+  config.ipoptStart = ipoptStart;
   double simulated = 0.0, wall = 0.0;
   for (auto _ : st) {
     st.PauseTiming();
@@ -33,8 +34,11 @@ void BM_ClosedLoop(benchmark::State& st, const char* solver) {
   st.counters["real_time"] = simulated / wall;
   st.counters["tick_us"] = 1e6 * wall / (simulated * 1000.0);
 }
-BENCHMARK_CAPTURE(BM_ClosedLoop, footsteps_ddp, "ddp")->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK_CAPTURE(BM_ClosedLoop, footsteps_ipopt, "ipopt")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_ClosedLoop, footsteps_ddp, "ddp", "ddp")->Unit(benchmark::kMillisecond)->Iterations(5);
+// ipopt_start: ddp (the default: Ipopt starts from the DDP plan it is backed by when that plan meets every
+// hard constraint) against own (its own warm start on every update)
+BENCHMARK_CAPTURE(BM_ClosedLoop, footsteps_ipopt, "ipopt", "ddp")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_ClosedLoop, footsteps_ipopt_own_start, "ipopt", "own")->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 

@@ -150,6 +150,7 @@ void BM_IpoptMpcUpdate(benchmark::State& st) {
   IpoptMpc mpc(f, settings);
   ReplayStats r;
   IpoptMpc::Timing share;  // Ipopt's timers summed over the replay, as shares of its total
+  const long factorisationsBefore = SparseLdlt::factorisationsOnThisThread();
   for (auto _ : st) {
     replay(mpc, rec, r, warm ? -1 : 100, warm, [&](const MpcSolution&) {
       const IpoptMpc::Timing t = mpc.lastTiming();
@@ -165,11 +166,62 @@ void BM_IpoptMpcUpdate(benchmark::State& st) {
   st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
   st.counters["iterations"] = r.iterations / r.updates;
   st.counters["failures"] = r.failures;
+  if (st.range(2) == 0) {
+    st.counters["factorisations"] = static_cast<double>(SparseLdlt::factorisationsOnThisThread() - factorisationsBefore) / r.updates;
+  }
   st.SetLabel(variantName(variant) + (warm ? " warm " : " cold ") + solverName(st.range(2)));
 }
 BENCHMARK(BM_IpoptMpcUpdate)
     ->ArgsProduct({{0, 1, 2}, {1, 0}, {0, 1}})
     ->ArgNames({"variant", "warm", "solver"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Ipopt started from the DDP plan of the same update (the controller's ipopt_start: ddp): on each
+// recorded input the DDP first, its plan seeding Ipopt when it meets every hard constraint, else Ipopt's
+// own start: its warm start (arg 1 = 1, the closed loop's case) or the reference (0: every update cold,
+// as after failures; 100 updates). Full solves, our linear solver. Counters as BM_IpoptMpcUpdate's, for
+// Ipopt's solve alone, and the DDP's median; `seeded` the share of updates started from the DDP plan.
+void BM_IpoptSeededUpdate(benchmark::State& st) {
+  const Variant variant = static_cast<Variant>(st.range(0));
+  const bool warm = st.range(1) == 1;
+  const Recording rec = record(variant, 24, true);
+  const CentroidalFormulation f(OcpConfig{}, constants(), variant);
+  IpoptSettings settings;
+  settings.deadline = settings.coldDeadline = 0.0;
+  settings.warmStart = warm;
+  IpoptMpc mpc(f, settings);
+  DdpMpc ddp(f, DdpSettings{});
+  const int n = warm ? static_cast<int>(rec.inputs.size()) : 100;
+  std::vector<double> ipopt, ddpSeconds;
+  int iterations = 0, failures = 0, seeded = 0;
+  for (auto _ : st) {
+    GaitSchedule gait(GaitType::Trot);
+    mpc.reset();
+    ddp.reset();
+    for (int k = 0; k < n; ++k) {
+      const MpcSolution& d = ddp.update(rec.inputs[k], gait);
+      if (d.ok && frictionViolation(f, d) <= 0.0 && kinematicViolation(f, d) <= 0.0) mpc.seed(d), ++seeded;
+      const MpcSolution& s = mpc.update(rec.inputs[k], gait);
+      ipopt.push_back(s.solveSeconds);
+      ddpSeconds.push_back(d.solveSeconds);
+      iterations += s.iterations;
+      failures += !s.ok;
+      gait.roll();
+    }
+  }
+  const double updates = static_cast<double>(ipopt.size());
+  st.counters["median_ms"] = 1e3 * percentile(ipopt, 0.5);
+  st.counters["p99_ms"] = 1e3 * percentile(ipopt, 0.99);
+  st.counters["ddp_median_ms"] = 1e3 * percentile(ddpSeconds, 0.5);
+  st.counters["iterations"] = iterations / updates;
+  st.counters["seeded"] = seeded / updates;
+  st.counters["failures"] = failures;
+  st.SetLabel(variantName(variant) + (warm ? " warm" : " cold") + ", started from the DDP plan");
+}
+BENCHMARK(BM_IpoptSeededUpdate)
+    ->ArgsProduct({{0, 1, 2}, {1, 0}})
+    ->ArgNames({"variant", "warm"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
@@ -218,12 +270,20 @@ void BM_OfflinePlan(benchmark::State& st) {
   const double h = constants().comHeight;
   int iterations = 0;
   bool ok = true;
+  const long analysesBefore = SparseLdlt::analysesOnThisThread();
+  const long factorisationsBefore = SparseLdlt::factorisationsOnThisThread();
   for (auto _ : st) {
     const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, h);
     iterations = t.plan.iterations;
     ok = ok && t.plan.ok;
   }
   st.counters["iterations"] = iterations;
+  if (st.range(1) == 0) {  // (ours; the first plan of a pattern on this thread analyses it, repeats reuse that)
+    st.counters["factorisations"] = benchmark::Counter(
+        static_cast<double>(SparseLdlt::factorisationsOnThisThread() - factorisationsBefore), benchmark::Counter::kAvgIterations);
+    st.counters["analyses"] = benchmark::Counter(static_cast<double>(SparseLdlt::analysesOnThisThread() - analysesBefore),
+                                                 benchmark::Counter::kAvgIterations);
+  }
   st.counters["us_per_node"] = benchmark::Counter(N, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   if (!ok) st.SkipWithError("the offline plan failed");
   st.SetLabel(solverName(st.range(1)));

@@ -8,6 +8,8 @@ time_model:              # declared compute time of an update, setup + per_itera
 constraints: elastic     # elastic: kinematic rows with ℓ1 slacks (least violation when infeasible) | hard
 elastic_weight: 1.0e4    # ρ of the slacks, per m² (above the rows' multipliers: exact when feasible)
 warm_start: true         # start from the previous solution shifted one node, primal and dual
+seed_mu_init: 1.0e-7     # the barrier a start from another solver's plan begins with (IpoptMpc::seed; the
+                         #   controller's ipopt_start: ddp), with central bound multipliers
 feasible_at_deadline: 1.0e-6  # a deadline-stopped iterate violating no constraint by more is a plan (0: never)
 options:
   tol: 1e-6

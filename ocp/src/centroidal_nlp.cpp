@@ -235,6 +235,26 @@ void CentroidalNlp::zeroSlacks() {
   }
 }
 
+void CentroidalNlp::liftSlacks(double mu) {
+  StateVector xa;
+  ControlVector u;
+  for (const Node& nd : nodes_) {
+    if (nd.slacks == 0) continue;
+    localPoint(nd, x.data(), xa, u);
+    for (int i = 0, j = 0; i < kFeet; ++i) {
+      if (!nd.spec.contacts[i]) continue;
+      const double value = f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr);
+      double& s = x[nd.slack + j];
+      if (value > s) {
+        s = value;
+        zL[nd.slack + j] = mu / s;
+        lambda[nd.kin + j] = elasticWeight_ - zL[nd.slack + j];
+      }
+      ++j;
+    }
+  }
+}
+
 void CentroidalNlp::readSolution(const Horizon& h, MpcSolution& s) const {
   const int N = nodes();
   s.reference = h.xref;

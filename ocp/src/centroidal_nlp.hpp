@@ -39,6 +39,10 @@ class CentroidalNlp final : public Ipopt::TNLP {
   double ocpCost() const { return costAt(x.data()); }
   /// Zeroes the slacks of the starting point (the derivative checker's perturbed point).
   void zeroSlacks();
+  /// Elastic: makes the starting point consistent with the kinematic rows. Every slack below its row's
+  /// value at the primal point, s < ‖sh − r‖² − d_lim², is raised to it, with the duals of a violated
+  /// row at barrier μ (z_s = μ / s, λ = ρ − z_s).
+  void liftSlacks(double mu);
   int numVariables() const { return n_; }
   int numConstraints() const { return m_; }
 

@@ -4,8 +4,10 @@
 // threshold CNTL(1), reporting INFO(15) negative eigenvalues, IFLAG 3 with INFO(2) the rank when
 // singular, −3 / −4 with INFO(2) the integers / reals needed when a delayed pivot outgrew the arrays;
 // MA27CD solves with what MA27BD left in A and IW. IW is re-allocated between analysis and
-// factorisation; IKEEP and NSTEPS persist. Here IKEEP holds the serial number of the pattern (a
-// per-thread cache), A(NZ+1:) the factor and IW its integer part, prefixed by NZ.
+// factorisation; IKEEP and NSTEPS persist. Here IKEEP(1:3) holds the serial number of the pattern (a
+// per-thread cache), IKEEP(4:5) that of the analysis the solve's factorisations keep while its pairing
+// holds (one Ipopt solve, so the result depends on that solve alone), A(NZ+1:) the factor and IW its
+// integer part, prefixed by NZ.
 #include <coin/IpoptConfig.h>
 #include <coin/HSLLoader.h>
 
@@ -42,6 +44,7 @@ void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint*
     ikeep[0] = kKeepMagic;
     ikeep[1] = static_cast<int>(p->serial & 0x7fffffff);
     ikeep[2] = static_cast<int>(p->serial >> 31);
+    if (*n >= 2) ikeep[3] = ikeep[4] = 0;  // the analysis the solve's factorisations keep (none yet)
     *nsteps = s->nodes;
     info[4] = static_cast<int>(std::min<long>(*nz + s->reals, 0x7fffffff));
     info[5] = static_cast<int>(std::min<long>(kPrefix + s->ints, 0x7fffffff));
@@ -78,8 +81,10 @@ void ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double*
     }
     iw[0] = *nz;
     iw[1] = 0;
+    long last = *n >= 2 && ikeep[0] == kKeepMagic ? (static_cast<long>(ikeep[3]) | (static_cast<long>(ikeep[4]) << 31)) : 0;
     const ldlt::Result r = ldlt::factorize(p, a, u, a + *nz, static_cast<long>(*la) - *nz, iw + kPrefix,
-                                           static_cast<long>(*liw) - kPrefix);
+                                           static_cast<long>(*liw) - kPrefix, *n >= 2 ? &last : nullptr);
+    if (*n >= 2) ikeep[3] = static_cast<int>(last & 0x7fffffff), ikeep[4] = static_cast<int>(last >> 31);
     if (r.nonFinite >= 0) {  // Ipopt: a fatal error of the linear solver, the solve ends
       info[0] = -1;
       return;

@@ -14,6 +14,9 @@
 #include "ipopt_common.hpp"
 
 namespace ocp {
+namespace {
+constexpr double kSeedWeight = 0.05;  // the least ray weight of a seeded force, as a fraction of f_z / 4
+}  // namespace
 
 std::mutex& ipoptMutex() {
   static std::mutex m;
@@ -25,6 +28,8 @@ struct IpoptMpc::Impl {
   IpoptSettings settings;
   SolveClock clock;
   int maxIter = 3000;  // Ipopt's max_iter of the options
+  MpcSolution seedPlan;  // seed(): the next update's starting point
+  bool seeded = false, seededStart = false;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<CentroidalNlp> nlp;
   Horizon horizon;
@@ -65,13 +70,17 @@ struct IpoptMpc::Impl {
     app = nullptr;
   }
 
-  // The starting point: the previous solution shifted by one node (node k ← node k + 1), by role;
-  // where there is none, the reference, m g / n_c, zero multipliers.
+  // The starting point: the seed plan if one was given (seed()); else the previous solution shifted
+  // by one node (node k ← node k + 1), by role; where there is none, the reference, m g / n_c, zero
+  // multipliers.
   // The cold start, then wherever the previous horizon has the same role one node later (node k ← k + 1),
   // its primal and dual values: the shifted warm start.
   void startingPoint() {
     CentroidalNlp& p = *nlp;
     p.coldStart(horizon);
+    seededStart = seeded;
+    seeded = false;
+    if (seededStart) return startFromSeed();
     p.initialiseDuals = settings.warmStart && prev.valid;
     if (!p.initialiseDuals) return;
     // the previous plan on the branch of x0's yaw (a heading that crossed ±π since then)
@@ -112,6 +121,34 @@ struct IpoptMpc::Impl {
     }
   }
 
+  // The seed plan's states, footholds and forces (ray weights with t = w₀ − w₁ − w₂ + w₃ = 0, at least
+  // kSeedWeight of f_z / 4 each: interior), central bound multipliers μ / w, zero constraint multipliers.
+  void startFromSeed() {
+    CentroidalNlp& p = *nlp;
+    p.initialiseDuals = true;
+    const double mu = f.config().mu, barrier = settings.seedMuInit;
+    for (int k = 1; k <= N; ++k) std::copy(seedPlan.states[k].data(), seedPlan.states[k].data() + 12, p.x.begin() + p.varX(k));
+    for (int k = 0; k <= N; ++k) {
+      for (int i = 0; i < kFeet; ++i) {
+        if (p.varFoothold(k, i) < 0) continue;
+        p.x[p.varFoothold(k, i)] = seedPlan.footholds[k][i].x();
+        p.x[p.varFoothold(k, i) + 1] = seedPlan.footholds[k][i].y();
+      }
+    }
+    for (int k = 0; k < N; ++k) {
+      for (int i = 0, j = 0; i < kFeet; ++i) {
+        if (!horizon.nodes[k].contacts[i]) continue;
+        const Vector3& fi = seedPlan.forceTrajectory[k][i];
+        const double fz = std::max(fi.z(), 1.0), a = fi.x() / mu, b = fi.y() / mu, floor = kSeedWeight * fz / kRays;
+        const double w[kRays] = {(fz + a + b) / 4, (fz + a - b) / 4, (fz - a + b) / 4, (fz - a - b) / 4};
+        const int v = p.varU(k) + kRays * j;
+        for (int c = 0; c < kRays; ++c) p.x[v + c] = std::max(w[c], floor), p.zL[v + c] = barrier / p.x[v + c];
+        ++j;
+      }
+    }
+    p.liftSlacks(barrier);
+  }
+
   void store() {
     const CentroidalNlp& p = *nlp;
     for (int k = 0; k <= N; ++k) {
@@ -138,11 +175,15 @@ struct IpoptMpc::Impl {
     }
   }
 
+  // warm: from the previous solution (else seeded, or cold: the cold deadline)
   Ipopt::ApplicationReturnStatus solve(bool warm) {
     const auto lock = solverLock(settings);
-    setOption(*app->Options(), "warm_start_init_point", warm ? "yes" : "no");
+    setOption(*app->Options(), "warm_start_init_point", warm || seededStart ? "yes" : "no");
     if (warm) {
       setOptions(*app->Options(), settings.warmOptions);
+    } else if (seededStart) {
+      setOptions(*app->Options(), settings.warmOptions);
+      app->Options()->SetNumericValue("mu_init", settings.seedMuInit);  // (validated: in (0, 1])
     } else {
       const auto mu = settings.options.find("mu_init");
       setOption(*app->Options(), "mu_init", mu == settings.options.end() ? "0.1" : mu->second);
@@ -173,6 +214,19 @@ IpoptMpc::~IpoptMpc() = default;
 
 void IpoptMpc::reset() { impl_->prev.valid = false; }
 
+void IpoptMpc::seed(const MpcSolution& plan) {
+  Impl& m = *impl_;
+  const std::size_t n = static_cast<std::size_t>(m.N) + 1;
+  if (plan.states.size() != n || plan.footholds.size() != n || plan.forceTrajectory.size() + 1 != n) {
+    throw std::invalid_argument("IpoptMpc::seed: a plan of " + std::to_string(plan.states.size()) +
+                                " nodes for a horizon of " + std::to_string(n));
+  }
+  m.seedPlan.states = plan.states;  // (assignments into the kept vectors: no allocation after the first)
+  m.seedPlan.footholds = plan.footholds;
+  m.seedPlan.forceTrajectory = plan.forceTrajectory;
+  m.seeded = true;
+}
+
 double IpoptMpc::lastMu() const { return impl_->nlp->finalMu; }
 
 IpoptMpc::Timing IpoptMpc::lastTiming() const {
@@ -189,8 +243,8 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
   const auto start = std::chrono::steady_clock::now();
   planHorizon(formulation_, input, gait, m.horizon);
   m.nlp->setup(input.x0, m.horizon, input.feet);
-  const bool warm = m.settings.warmStart && m.prev.valid;
   m.startingPoint();
+  const bool warm = m.nlp->initialiseDuals && !m.seededStart;
   const Ipopt::ApplicationReturnStatus status = m.solve(warm);
   const CentroidalNlp& p = *m.nlp;
   MpcSolution& s = m.solution;

@@ -23,8 +23,11 @@ namespace {
 constexpr int kMagic = 0x4c444c54;  // "LDLT": marks a factor written by us
 constexpr int kHeader = 4;          // magic, n, nodes, zero pivots; then one offset per node
 constexpr int kNodeHeader = 4;      // f, k, offset (low, high 31 bits); then f indices, k pivot codes
-constexpr double kZero = 1e-14;
-constexpr long kProductThreshold = 30000;  // m² k above which Eigen's product beats plain loops     // a pivot below kZero × its row's largest entry of A is zero
+constexpr double kZero = 1e-14;            // a pivot below kZero × its row's largest entry of A is zero
+constexpr long kProductThreshold = 30000;  // m² k above which Eigen's product beats plain loops
+// A kept pairing's pair (i, j) with a weak diagonal i still holds while |a_ij| ≥ kPairKept max_k |a_ik|:
+// its 2×2 pivot [a_ii a_ij; a_ij a_jj] is then far from singular (the front's threshold test decides).
+constexpr double kPairKept = 1e-3;
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
@@ -73,6 +76,7 @@ class ThreadCache {
 thread_local ThreadCache<Pattern> patterns;
 thread_local ThreadCache<Symbolic> analyses;
 thread_local long analysisCount = 0;
+thread_local long factorisationCount = 0;
 
 std::shared_ptr<const Pattern> buildPattern(int n, long nz, const int* irn, const int* jcn, int base, std::uint64_t hash) {
   if (n <= 0) throw std::invalid_argument("sparse LDLT: order n = " + std::to_string(n) + " must be positive");
@@ -147,9 +151,12 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   const long nz = P.nz;
   const std::vector<int>& ap = P.ap;
   const std::vector<int>& ai = P.ai;
+  static std::atomic<long> serials{0};
   auto s = std::make_shared<Symbolic>();
   s->pattern = pat;
   s->pairing = pairing;
+  s->partner = partner;
+  s->serial = ++serials;
 
   // Fill-reducing order (AMD) of the compressed graph, expanded; then the elimination tree (Liu).
   std::vector<int> order(n);
@@ -619,8 +626,9 @@ long getLong(const int* where) { return static_cast<long>(where[0]) | (static_ca
 }  // namespace
 
 Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* values, double u, double* factor,
-                 long lreals, int* ifactor, long lints) {
+                 long lreals, int* ifactor, long lints, long* last) {
   thread_local Workspace w;
+  ++factorisationCount;
   const Pattern& P = *pattern;
   const int n = P.n;
   Result res;
@@ -652,17 +660,35 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   }
   // A weak diagonal (|a_ii| < u max_j |a_ij|: no 1×1 pivot) is paired with its largest free neighbour,
   // the rows with fewest neighbours first (a slack has one: its multiplier).
-  for (int i : P.byDegree) {
-    if (!(std::abs(w.diagonal[i]) < u * w.offDiagonalMax[i]) || w.partner[i] >= 0) continue;
-    int j = -1;
-    double best = -1.0;
-    for (int q = P.ap[i]; q < P.ap[i + 1]; ++q) {
-      const double v = std::abs(values[P.aiEntry[q]]);
-      if (w.partner[P.ai[q]] < 0 && v > best) best = v, j = P.ai[q];
+  auto weak = [&](int i) { return std::abs(w.diagonal[i]) < u * w.offDiagonalMax[i]; };
+  std::shared_ptr<const Symbolic> symbolic;
+  if (last && *last != 0) {  // the sequence's previous analysis, while its pairing holds
+    symbolic = analyses.find([&](const Symbolic& s) { return s.serial == *last; });
+    for (int i = 0; symbolic && i < n; ++i) {
+      if (!weak(i)) continue;
+      const int j = symbolic->partner[i];
+      const int* at = j < 0 ? nullptr : std::lower_bound(&P.ai[P.ap[i]], &P.ai[P.ap[i + 1]], j);
+      if (!at || at == &P.ai[P.ap[i + 1]] || *at != j ||
+          std::abs(values[P.aiEntry[at - &P.ai[0]]]) < kPairKept * w.offDiagonalMax[i]) {
+        symbolic = nullptr;
+      }
     }
-    if (j >= 0) w.partner[i] = j, w.partner[j] = i;
+    if (symbolic && symbolic->pattern != pattern) symbolic = nullptr;
   }
-  const std::shared_ptr<const Symbolic> symbolic = analysisFor(pattern, w.partner);
+  if (!symbolic) {
+    for (int i : P.byDegree) {
+      if (!weak(i) || w.partner[i] >= 0) continue;
+      int j = -1;
+      double best = -1.0;
+      for (int q = P.ap[i]; q < P.ap[i + 1]; ++q) {
+        const double v = std::abs(values[P.aiEntry[q]]);
+        if (w.partner[P.ai[q]] < 0 && v > best) best = v, j = P.ai[q];
+      }
+      if (j >= 0) w.partner[i] = j, w.partner[j] = i;
+    }
+    symbolic = analysisFor(pattern, w.partner);
+  }
+  if (last) *last = symbolic->serial;
   const Symbolic& s = *symbolic;
   res.fronts = s.nodes;
   for (int i = 0; i < n; ++i) w.scale[i] = std::max(w.scale[i], 1e-290);
@@ -839,6 +865,7 @@ void SparseLdlt::analyse(int n, const std::vector<int>& rows, const std::vector<
   if (rows.size() != cols.size()) throw std::invalid_argument("sparse LDLT: rows and cols differ in length");
   pattern_ = ldlt::patternOf(n, static_cast<long>(rows.size()), rows.data(), cols.data(), 0);
   const auto plain = ldlt::plainAnalysis(pattern_);
+  keptAnalysis_ = 0;
   reals_.assign(plain->reals, 0.0);
   ints_.assign(plain->ints, 0);
 }
@@ -854,7 +881,8 @@ bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) 
   }
   for (;;) {
     const ldlt::Result r = ldlt::factorize(pattern_, values.data(), threshold, reals_.data(),
-                                           static_cast<long>(reals_.size()), ints_.data(), static_cast<long>(ints_.size()));
+                                           static_cast<long>(reals_.size()), ints_.data(), static_cast<long>(ints_.size()),
+                                           &keptAnalysis_);
     if (r.nonFinite >= 0) {
       throw std::invalid_argument("sparse LDLT: entry " + std::to_string(r.nonFinite) + " at (" +
                                   std::to_string(pattern_->entryRow[r.nonFinite]) + ", " +
@@ -873,6 +901,7 @@ bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) 
 }
 
 long SparseLdlt::analysesOnThisThread() { return ldlt::analysisCount; }
+long SparseLdlt::factorisationsOnThisThread() { return ldlt::factorisationCount; }
 
 void SparseLdlt::solve(double* rhs) const {
   if (!ldlt::solve(reals_.data(), ints_.data(), rhs, work_.data())) throw std::logic_error("sparse LDLT: solve before factorize");

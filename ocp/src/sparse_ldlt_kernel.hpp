@@ -23,6 +23,8 @@ struct Pattern {
 struct Symbolic {
   std::shared_ptr<const Pattern> pattern;
   std::uint64_t pairing = 0;         // hash of the pairing it was built for
+  std::vector<int> partner;          // the pairing: each paired row's partner, −1 if unpaired
+  long serial = 0;                   // unique per analysis object in the process
   int nodes = 0;
   std::vector<int> colStart, cols;   // per node: the columns it eliminates (original indices)
   std::vector<int> rowStart, rows;   // per node: the rows below them (original indices), ancestors' columns
@@ -55,10 +57,14 @@ struct Result {
 };
 
 /// Factorises A (values per triplet) into factor[0, lreals) and ifactor[0, lints), pivot threshold u.
-/// The order pairs each zero diagonal with its largest neighbour (a 2×2 pivot candidate inside one
-/// front); the analysis for a pattern and pairing is computed once per thread and cached.
+/// The order pairs each weak diagonal with its largest neighbour (a 2×2 pivot candidate inside one
+/// front); the analysis for a pattern and pairing is computed once per thread and cached. `last`
+/// (optional, in/out: the serial of the analysis the previous factorisation of a sequence used, 0 for
+/// none): that analysis is kept while its pairing still holds (every weak diagonal paired, with at
+/// least 1e-3 of its row's largest off-diagonal entry), so a sequence of factorisations whose values drift
+/// (an Ipopt solve) is not re-analysed for every new largest neighbour.
 Result factorize(const std::shared_ptr<const Pattern>& p, const double* values, double u, double* factor, long lreals,
-                 int* ifactor, long lints);
+                 int* ifactor, long lints, long* last = nullptr);
 
 /// Solves A x = b in place with a stored factor; work holds maxFront reals. False (x untouched) if
 /// `ifactor` holds no factor.

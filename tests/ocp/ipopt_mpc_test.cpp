@@ -133,6 +133,70 @@ TEST(IpoptMpc, WarmStartsNeedFewerIterations) {
   }
 }
 
+// A start from the DDP plan of the same update (IpoptMpc::seed, the controller's ipopt_start: ddp):
+// the same optimum as a start from the reference, in a fifth of the iterations; with a DDP plan that
+// violates the friction pyramid, still Ipopt's own (hard) optimum.
+TEST(IpoptMpc, ASeedFromTheDdpPlanReachesTheSameOptimumInFewerIterations) {
+  auto distance = [](const MpcSolution& a, const MpcSolution& b) {
+    double d = 0.0;
+    for (std::size_t k = 0; k < a.states.size(); ++k) d = std::max(d, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
+    return d;
+  };
+  for (Variant v : {Variant::Linear, Variant::Nonlinear, Variant::Footsteps}) {
+    const CentroidalFormulation f(OcpConfig{}, soloConstants(), v);
+    IpoptSettings s;
+    s.warmStart = false;  // every update a cold start: seeded, or from the reference
+    s.deadline = s.coldDeadline = 0.0;
+    IpoptSettings exact = precise();
+    exact.warmStart = false;
+    IpoptMpc seeded(f, s), reference(f, s), optimum(f, exact);
+    DdpMpc ddp(f, DdpSettings{});
+    int seededIterations = 0, referenceIterations = 0;
+    double seededDistance = 0.0, referenceDistance = 0.0;  // from the optimum (tol 1e-10), max over updates
+    testing_support::runOnCentroidalPlant(
+        reference, f, soloConstants(), soloComHeight(), 20, [](int k) { return Twist2d{std::min(0.5, 0.05 * k), 0.0, 0.1}; },
+        [&](const testing_support::LoopStep& step) {
+          seeded.seed(ddp.update(step.input, step.gait));
+          const MpcSolution& a = seeded.update(step.input, step.gait);
+          const MpcSolution& o = optimum.update(step.input, step.gait);
+          EXPECT_TRUE(a.ok && step.solution.ok && o.ok) << step.k << ": " << a.status << " / " << step.solution.status;
+          seededIterations += a.iterations, referenceIterations += step.solution.iterations;
+          seededDistance = std::max(seededDistance, distance(a, o));
+          referenceDistance = std::max(referenceDistance, distance(step.solution, o));
+          return true;
+        });
+    std::printf("%s, 20 cold updates: %d iterations seeded by the DDP plan, %d from the reference; largest state "
+                "distance from the optimum (tol 1e-10) %.1e seeded, %.1e from the reference (both tol 1e-6)\n",
+                variantName(v).c_str(), seededIterations, referenceIterations, seededDistance, referenceDistance);
+    EXPECT_LT(seededIterations, referenceIterations / 2);
+    EXPECT_LE(seededDistance, 2.0 * referenceDistance + 1e-4);
+  }
+  // a DDP plan that slips (the penalty form at 1 m/s sideways from rest): Ipopt's hard optimum all the same
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Nonlinear);
+  const GaitSchedule gait(GaitType::Trot);
+  const MpcInput in = standingInput({0.0, 1.0, 0.0});
+  DdpMpc ddp(f, DdpSettings{});
+  const MpcSolution& d = ddp.update(in, gait);
+  ASSERT_GT(frictionViolation(f, d), 1e-4);
+  IpoptMpc seeded(f, precise()), reference(f, precise());
+  seeded.seed(d);
+  const MpcSolution& a = seeded.update(in, gait);
+  const MpcSolution& b = reference.update(in, gait);
+  ASSERT_TRUE(a.ok && b.ok) << a.status << " / " << b.status;
+  double dx = 0.0;
+  for (std::size_t k = 0; k < a.states.size(); ++k) dx = std::max(dx, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
+  // (slower than from the reference, 107 iterations against 26 at tol 1e-10: the controller seeds only
+  // with DDP plans that meet every hard constraint)
+  std::printf("seeded by a DDP plan violating the pyramid by %.1e N: %d iterations (from the reference %d), friction "
+              "%.1e N, |dx| %.1e\n", frictionViolation(f, d), a.iterations, b.iterations, frictionViolation(f, a), dx);
+  EXPECT_LE(frictionViolation(f, a), 1e-6);
+  EXPECT_LT(dx, 1e-5);
+  // a plan of another horizon is refused, naming the sizes
+  MpcSolution wrong = d;
+  wrong.states.pop_back();
+  EXPECT_THROW(seeded.seed(wrong), std::invalid_argument);
+}
+
 TEST(IpoptMpc, InfeasibleRequestsEndWithAClearStatus) {
   const GaitSchedule gait(GaitType::Trot);
   {
@@ -195,27 +259,42 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
   const MpcSolution& sol2 = mpc2.update(standingInput({}), gait);
   ASSERT_TRUE(sol2.ok) << sol2.status;
   EXPECT_NEAR(kinematicViolation(f, sol2), violation, 0.01 * violation);
-  // the next (warm) updates end within their iteration budget, never "infeasible"; each continues from
-  // the last. Without a deadline they converge to the same least violation, but a warm start helps
-  // little on this degenerate problem (the iterations are printed), so with one they stop at the
-  // deadline and the DDP plan stands in.
+  // The next (warm) updates. On a plant that follows the plan (x_0 ← the plan's own x_1) the limit is
+  // reached by crouching: each warm update converges within its budget and the violation falls to
+  // zero. On a robot that cannot crouch (x_0 back at the standing state every update, as the knee's
+  // safety limit does in Bullet) every warm start contradicts x_0 and they end at their deadline,
+  // never "infeasible", each continuing from the last; without a deadline they converge to the cold
+  // solve's least violation (the iterations are printed).
   IpoptSettings unbounded = s;
   unbounded.deadline = 0.0;
   unbounded.options["max_iter"] = "1000";
-  IpoptMpc free(f, unbounded);
+  IpoptMpc follower(f, s), free(f, unbounded);
   GaitSchedule g = gait;
+  Vector12 next = follower.update(standingInput({}), g).states[1];
   (void)free.update(standingInput({}), g);
+  double last = violation;
   for (int k = 0; k < 10; ++k) {
     g.roll();
+    MpcInput following = standingInput({});
+    following.x0 = next;
+    const MpcSolution& a = follower.update(following, g);
+    next = a.states[1];
     const MpcSolution& w = mpc.update(standingInput({}), g);
     const MpcSolution& u = free.update(standingInput({}), g);
-    std::printf("  warm %d: %s after %d iterations (violation %.4f m²); without a deadline %s after %d (%.4f m²)\n", k,
-                w.status, w.iterations, kinematicViolation(f, w), u.status, u.iterations, kinematicViolation(f, u));
+    std::printf("  warm %d: following the plan %s after %d iterations (violation %.4f m²); standing %s after %d "
+                "(%.4f m²), without a deadline %s after %d (%.4f m²)\n", k, a.status, a.iterations,
+                kinematicViolation(f, a), w.status, w.iterations, kinematicViolation(f, w), u.status, u.iterations,
+                kinematicViolation(f, u));
+    ASSERT_TRUE(a.ok) << k << ": " << a.status;
+    EXPECT_LE(a.iterations, warmBudget) << k;
+    EXPECT_LE(kinematicViolation(f, a), last + 1e-9) << k;  // the crouch brings the feet within reach
+    last = kinematicViolation(f, a);
     EXPECT_LE(w.iterations, warmBudget) << k;
     EXPECT_TRUE(w.ok || std::string(w.status) == "deadline") << k << ": " << w.status;
     ASSERT_TRUE(u.ok) << k << ": " << u.status;
     EXPECT_NEAR(kinematicViolation(f, u), violation, 0.01 * violation) << k;
   }
+  EXPECT_LT(last, 1e-6);  // within reach after ten updates (0.2 s)
 }
 
 TEST(IpoptMpc, ElasticModePlansTheUnreachableSidewaysReference) {

@@ -191,6 +191,50 @@ TEST(SparseLdlt, RefactorisationWithNewValuesAndRepeatedAnalysis) {
   EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), analyses);  // the same pattern and pairing: no new analysis
 }
 
+TEST(SparseLdlt, AKeptAnalysisServesDriftingValuesUntilItsPairingFails) {
+  // The multiplier rows (zero diagonals) are paired with a neighbour. Values that drift change which
+  // neighbour is largest (a fresh object pairs them anew: new analyses), not that the kept pairs hold:
+  // the object that factorised before keeps its analysis, with the right inertia and solution.
+  const Triplets a = kkt(60, 30, 0.0, 33);
+  ocp::SparseLdlt kept;
+  kept.analyse(a.n, a.rows, a.cols);
+  ASSERT_TRUE(kept.factorize(a.values, 1e-8));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> drift(0.5, 1.5);
+  long keptAnalyses = 0, freshAnalyses = 0;
+  for (int round = 0; round < 8; ++round) {
+    Triplets b = a;
+    for (double& v : b.values) v *= drift(rng);
+    long before = ocp::SparseLdlt::analysesOnThisThread();
+    ASSERT_TRUE(kept.factorize(b.values, 1e-8));
+    keptAnalyses += ocp::SparseLdlt::analysesOnThisThread() - before;
+    EXPECT_EQ(kept.negativeEigenvalues(), eigenInertia(b.dense()).negative) << round;
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(b.n, -1.0, 1.0);
+    Eigen::VectorXd y = b.dense() * x;
+    kept.solve(y.data());
+    EXPECT_LT((y - x).norm(), 1e-8 * x.norm()) << round;
+    ocp::SparseLdlt fresh;
+    fresh.analyse(b.n, b.rows, b.cols);
+    before = ocp::SparseLdlt::analysesOnThisThread();
+    ASSERT_TRUE(fresh.factorize(b.values, 1e-8));
+    freshAnalyses += ocp::SparseLdlt::analysesOnThisThread() - before;
+  }
+  EXPECT_EQ(keptAnalyses, 0);
+  EXPECT_GT(freshAnalyses, 0);  // (the drift does change the pairing a fresh start picks)
+  // Curvatures that vanish make new weak diagonals, unpaired in the kept analysis: a new one, still right.
+  Triplets d = a;
+  for (size_t t = 0; t < d.values.size(); ++t) {
+    if (d.rows[t] == d.cols[t] && d.rows[t] < 60) d.values[t] = 0.0;
+  }
+  const long before = ocp::SparseLdlt::analysesOnThisThread();
+  const bool regular = kept.factorize(d.values, 1e-8);
+  EXPECT_GT(ocp::SparseLdlt::analysesOnThisThread(), before);
+  const Inertia in = eigenInertia(d.dense());
+  EXPECT_EQ(kept.rank(), d.n - in.zero);
+  EXPECT_EQ(regular, in.zero == 0);
+  EXPECT_EQ(kept.negativeEigenvalues(), in.negative);
+}
+
 TEST(SparseLdlt, BadInputIsAnErrorNamingIt) {
   ocp::SparseLdlt ldlt;
   try {

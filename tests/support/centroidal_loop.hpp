@@ -15,6 +15,7 @@ struct LoopStep {
   const ocp::MpcInput& input;
   const ocp::MpcSolution& solution;
   const sim::CentroidalPlant::State& after;  ///< the plant Δt later
+  const ocp::GaitSchedule& gait;             ///< the gait of the update
 };
 
 /// Runs `updates` MPC updates; `reference(k)` is v* at update k; `observe` sees every step and may
@@ -51,8 +52,8 @@ inline void runOnCentroidalPlant(ocp::CentroidalMpc& mpc, const ocp::CentroidalF
     sim::CentroidalPlant::Forces forces{}, points{};
     for (int i = 0; i < kFeet; ++i) forces[i] = sol.forces[i], points[i] = feet[i];
     plant.step(f.config().dt, forces, points);
+    if (!observe({k, in, sol, plant.state(), gait})) break;
     gait.roll();
-    if (!observe({k, in, sol, plant.state()})) break;
   }
 }
 

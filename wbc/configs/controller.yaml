@@ -7,6 +7,7 @@ mpc_mode: sync           # sync: solved in the control tick that asks | thread: 
 timing: model            # model: each solver's declared time_model (deterministic, any load) | wall: measured (real time)
 fallback: true           # Ipopt → DDP of the same problem → previous plan shifted → damping
 mpc_budget: 0.02         # s (on the timing clock): a slower primary solve is late and its plan rejected
+ipopt_start: ddp         # an Ipopt primary starts from: ddp: the fallback's DDP plan of the same update (solved first) when it meets every hard constraint, else as own | own: its previous solution shifted (the reference when none)
 gait: trot               # trot | walk | static (standing only)
 mpc_state: base          # x0 of the MPC: base (the paper: the trunk-fixed point at the nominal CoM) | com (the whole robot's CoM)
 kp: 3.0                  # joint PD of the motor boards, N·m/rad

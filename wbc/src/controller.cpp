@@ -35,6 +35,13 @@ const char* toString(PlanSource s) {
   return "?";
 }
 
+namespace {
+// The DDP backup's declared worst-case time when it is solved before an Ipopt primary (else 0).
+double backupFirstSeconds(const ControllerConfig& c) {
+  return c.solver == "ipopt" && c.fallback && c.ipoptStart == "ddp" ? c.ddp.timeModel.seconds(c.ddp.maxIterations) : 0.0;
+}
+}  // namespace
+
 void ControllerConfig::validate() const {
   using robot::config::require;
   auto named = [](const char* key, const std::string& value, auto parse) {
@@ -51,6 +58,9 @@ void ControllerConfig::validate() const {
   require(mpcMode == "sync" || mpcMode == "thread", "mpc_mode", mpcMode, "'sync' or 'thread'");
   require(mpcState == "base" || mpcState == "com", "mpc_state", mpcState, "'base' or 'com'");
   require(mpcBudget > 0.0 && mpcBudget <= 10.0, "mpc_budget", mpcBudget, "in (0, 10] s");
+  require(ipoptStart == "ddp" || ipoptStart == "own", "ipopt_start", ipoptStart, "'ddp' or 'own'");
+  require(mpcBudget > backupFirstSeconds(*this), "mpc_budget", mpcBudget,
+          "above the DDP's declared worst case (ddp.time_model at ddp.max_iterations), solved first with ipopt_start: ddp");
   require(kp >= 0.0 && kp <= 1e3, "kp", kp, "in [0, 1000] N·m/rad");
   require(kd >= 0.0 && kd <= 1e2, "kd", kd, "in [0, 100] N·m·s/rad");
   require(hold >= 0.0 && hold <= 60.0, "hold", hold, "in [0, 60] s");
@@ -77,12 +87,13 @@ bool finite(const robot::SensorData& s) {
          s.imuOrientation.coeffs().allFinite();
 }
 
-// The primary's deadlines capped at mpc_budget: a solve is never waited for (sync) or run (thread) past
-// the time after which its plan would be rejected as late; a cold start that needs longer continues
-// from its stopped iterate at the next update.
+// The primary's deadlines capped at mpc_budget, less the DDP's worst case when that is solved first: a
+// solve is never waited for (sync) or run (thread) past the time after which its plan would be rejected
+// as late; a cold start that needs longer continues from its stopped iterate at the next update.
 ocp::IpoptSettings primarySettings(const ControllerConfig& c) {
   ocp::IpoptSettings s = c.ipopt;
-  for (double* d : {&s.deadline, &s.coldDeadline}) *d = *d > 0.0 ? std::min(*d, c.mpcBudget) : c.mpcBudget;
+  const double budget = c.mpcBudget - backupFirstSeconds(c);
+  for (double* d : {&s.deadline, &s.coldDeadline}) *d = *d > 0.0 ? std::min(*d, budget) : budget;
   return s;
 }
 
@@ -133,11 +144,25 @@ struct Controller::Impl {
   }
 
   /// The fallback chain on one request: primary; if it fails or is late, the DDP backup (solved on every
-  /// update, so it stays warm); the caller shifts the previous plan when both fail (source None).
+  /// update, so it stays warm; first, when the primary starts from its plan); the caller shifts the
+  /// previous plan when both fail (source None).
   void solveChain(const ocp::MpcInput& in, const ocp::GaitSchedule& g, ocp::MpcSolution& out, MpcRecord& rec) {
     const bool faultsOn = rec.time >= config.faults.start;
     rec.injected = faultsOn && config.faults.fraction > 0.0 && uniform(rng) < config.faults.fraction;
     const bool injectFailure = rec.injected && config.faults.mode == "fail";
+    const ocp::MpcSolution* b = nullptr;
+    if (backup) {  // (drawn before the solves: the same sequence whichever solves first)
+      rec.backupInjected = faultsOn && config.faults.backupFraction > 0.0 && uniform(backupRng) < config.faults.backupFraction;
+    }
+    const bool seedFirst = backup && config.ipoptStart == "ddp";
+    if (seedFirst) {
+      b = &solveBackup(in, g, rec);
+      // a plan that meets every hard constraint (else Ipopt's own start is the better one)
+      if (b->ok && !rec.backupInjected && !injectFailure && ocp::frictionViolation(formulation, *b) <= 0.0 &&
+          ocp::kinematicViolation(formulation, *b) <= 0.0) {
+        static_cast<ocp::IpoptMpc&>(*primary).seed(*b);
+      }
+    }
     const auto t0 = Clock::now();
     const ocp::MpcSolution* s = nullptr;
     if (injectFailure) {
@@ -153,29 +178,33 @@ struct Controller::Impl {
       rec.primaryStatus = s->status;
     }
     rec.primarySeconds = seconds(t0, Clock::now());
-    rec.primaryLate = (wallClock ? rec.primarySeconds : rec.primaryModelSeconds) > config.mpcBudget;
+    // late: its plan arrives more than the budget after the request (after the backup's, when first)
+    const double before = seedFirst ? (wallClock ? rec.backupSeconds : rec.backupModelSeconds) : 0.0;
+    rec.primaryLate = before + (wallClock ? rec.primarySeconds : rec.primaryModelSeconds) > config.mpcBudget;
     rec.primaryOk = s && s->ok && !rec.primaryLate;
     rec.source = PlanSource::None;
     if (rec.primaryOk) {
       out = *s;
       rec.source = PlanSource::Primary;
     }
-    if (backup) {
-      const auto t1 = Clock::now();
-      const ocp::MpcSolution& b = backup->update(in, g);
-      rec.backupSeconds = seconds(t1, Clock::now());
-      rec.backupModelSeconds = b.modelSeconds;
-      rec.backupInjected = faultsOn && config.faults.backupFraction > 0.0 && uniform(backupRng) < config.faults.backupFraction;
-      if (!rec.primaryOk && b.ok && !rec.backupInjected) {
-        out = b;
-        rec.source = PlanSource::Ddp;
-      }
+    if (backup && !seedFirst) b = &solveBackup(in, g, rec);
+    if (backup && !rec.primaryOk && b->ok && !rec.backupInjected) {
+      out = *b;
+      rec.source = PlanSource::Ddp;
     }
     if (rec.source != PlanSource::None) {
       rec.iterations = out.iterations;
       rec.frictionViolation = ocp::frictionViolation(formulation, out);
       rec.kinematicViolation = ocp::kinematicViolation(formulation, out);
     }
+  }
+
+  const ocp::MpcSolution& solveBackup(const ocp::MpcInput& in, const ocp::GaitSchedule& g, MpcRecord& rec) {
+    const auto t1 = Clock::now();
+    const ocp::MpcSolution& b = backup->update(in, g);
+    rec.backupSeconds = seconds(t1, Clock::now());
+    rec.backupModelSeconds = b.modelSeconds;
+    return b;
   }
 
   void work() {

@@ -36,6 +36,7 @@ struct IpoptSettings {
   std::string constraints = "elastic";
   double elasticWeight = 1e4;  ///< ρ, objective units per m² of kinematic violation
   bool warmStart = true;    ///< start from the previous solution shifted, primal and dual
+  double seedMuInit = 1e-7;  ///< the barrier a seeded start begins with (IpoptMpc::seed)
   /// A solve stopped by its deadline whose last iterate violates no constraint by more than this (Ipopt's
   /// inf_pr: dynamics, friction, kinematics) is a plan: feasible, if not yet optimal (status
   /// "feasible-at-deadline"); 0: never. Either way the stopped iterate seeds the next warm start.
@@ -59,6 +60,7 @@ struct IpoptSettings {
     v("constraints", constraints);
     v("elastic_weight", elasticWeight);
     v("warm_start", warmStart);
+    v("seed_mu_init", seedMuInit);
     v("feasible_at_deadline", feasibleAtDeadline);
     v("options", options);
     v("warm_options", warmOptions);
@@ -74,6 +76,7 @@ struct IpoptSettings {
     robot::config::require(solver != options.end() && (solver->second == "ldlt" || solver->second == "mumps"),
                            "options.linear_solver", solver == options.end() ? "(removed)" : solver->second,
                            "'ldlt' (ours, the default) or 'mumps' (Ipopt's, the reference)");
+    robot::config::require(seedMuInit > 0.0 && seedMuInit <= 1.0, "seed_mu_init", seedMuInit, "in (0, 1]");
     robot::config::require(feasibleAtDeadline >= 0.0 && feasibleAtDeadline <= 1.0, "feasible_at_deadline",
                            feasibleAtDeadline, "in [0, 1]");
   }
@@ -97,6 +100,15 @@ class IpoptMpc final : public CentroidalMpc {
   const MpcSolution& update(const MpcInput& input, const GaitSchedule& gait) override;
   void reset() override;
   std::string name() const override { return variantName(formulation_.variant()) + "-ipopt"; }
+  /// The starting point of the next update, in place of its own (the previous solution shifted, or the
+  /// reference): a plan of that same update (input and gait) by another solver, such as the DDP plan
+  /// the controller's fallback chain solves on every update. Its states, footholds and forces (as the
+  /// pyramid's ray weights, kept interior) start the solve with the barrier at `seed_mu_init`, central
+  /// bound multipliers and zero constraint multipliers, under the cold deadline. A plan that meets every
+  /// hard constraint is close to Ipopt's optimum and consistent with x0: ~2 iterations instead of the
+  /// warm start's ~3 (the reference's 13–17); one that violates them can cost more than the reference.
+  /// Used by the next update only. Throws std::invalid_argument for a plan of another horizon.
+  void seed(const MpcSolution& plan);
   /// Ipopt's final barrier parameter of the last solve.
   double lastMu() const;
   /// Where the last solve's time went, by Ipopt's own timers (wall-clock s): the whole algorithm, the

@@ -29,7 +29,9 @@ class SparseLdlt {
   /// The pattern: triplets (0-based), either triangle, (i, j) and (j, i) the same entry, duplicates summed.
   void analyse(int n, const std::vector<int>& rows, const std::vector<int>& cols);
   /// Factorises with the values of the triplets; threshold u in (0, 0.5]. False if A is singular
-  /// (then solve() gives the solution with the zero pivots' components set to 0).
+  /// (then solve() gives the solution with the zero pivots' components set to 0). Successive calls keep
+  /// the analysis of the first while its pairing holds (every weak diagonal paired, with at least 1e-3 of
+  /// its row's largest entry): values that drift, as in an Ipopt solve, are not re-analysed.
   bool factorize(const std::vector<double>& values, double threshold = 0.01);
   void solve(double* rhs) const;  ///< in place, A x = b
   int negativeEigenvalues() const { return negative_; }
@@ -39,6 +41,8 @@ class SparseLdlt {
   long factorEntries() const { return factorEntries_; }  ///< reals stored by the factor
   /// Symbolic analyses computed on this thread so far (a pattern and pairing seen before costs none).
   static long analysesOnThisThread();
+  /// Numeric factorisations run on this thread so far (Ipopt's included: its inertia corrections repeat them).
+  static long factorisationsOnThisThread();
 
  private:
   std::shared_ptr<const ldlt::Pattern> pattern_;
@@ -47,6 +51,7 @@ class SparseLdlt {
   mutable std::vector<double> work_;
   int negative_ = 0, rank_ = 0, delayed_ = 0, fronts_ = 0;
   long factorEntries_ = 0;
+  long keptAnalysis_ = 0;  // serial of the analysis the last factorisation used (0: none)
 };
 
 /// Registers SparseLdlt as the MA27 of Debian's Ipopt (its HSL loader's LSL_setMA27 hook): Ipopt's

@@ -83,6 +83,10 @@ struct ControllerConfig {
   std::string timing = "model";
   bool fallback = true;               ///< Ipopt → DDP → shifted plan → damping; off: the primary alone
   double mpcBudget = 0.02;            ///< s (on the timing clock): a slower primary solve is late and rejected
+  /// Where an Ipopt primary starts: "ddp" (the fallback's DDP plan of the same update, solved first,
+  /// when it is ok and meets every hard constraint: ocp::IpoptMpc::seed; else, and with the fallback
+  /// off, as "own") | "own" (its previous solution shifted; the reference when it has none)
+  std::string ipoptStart = "ddp";
   std::string gait = "trot";
   /// The MPC's state x0: "base" (the paper: the base-fixed point at the nominal CoM, moving with the
   /// trunk; the legs' inertia is left to f_comp) | "com" (the whole robot's CoM, whose motion the
@@ -107,6 +111,7 @@ struct ControllerConfig {
     v("timing", timing);
     v("fallback", fallback);
     v("mpc_budget", mpcBudget);
+    v("ipopt_start", ipoptStart);
     v("gait", gait);
     v("mpc_state", mpcState);
     v("kp", kp);
