@@ -229,7 +229,8 @@ BENCHMARK(BM_IpoptSeededUpdate)
 // are ~0.2 m below the shoulders) on the recorded inputs of the nominal closed loop, 100 updates.
 // Before (arg 0): hard constraints, MUMPS, its time model then (2.5 ms + 2.4 ms per iteration: 5 warm
 // iterations, 40 cold), a failed update never warm-started from. After (arg 1): elastic rows, ours, the
-// deadlines at the controller's 20 ms budget (wbc's primarySettings). Counters: wall time per update.
+// deadlines at the controller's 20 ms budget less the DDP's worst case, 0.65 ms (wbc's primarySettings).
+// Counters: wall time per update.
 void BM_InfeasibleUpdate(benchmark::State& st) {
   const bool after = st.range(0) == 1;
   const Recording rec = record(Variant::Footsteps, 24, true);
@@ -237,9 +238,11 @@ void BM_InfeasibleUpdate(benchmark::State& st) {
   config.kinematicLimit = 0.1;
   const CentroidalFormulation f(config, constants(), Variant::Footsteps);
   IpoptSettings s;
-  if (after) {
-    s.coldDeadline = 0.02;
+  if (after) {  // the controller's budget less the DDP's worst case (it is solved first)
+    const DdpSettings ddp;
+    s.deadline = s.coldDeadline = 0.02 - ddp.timeModel.seconds(ddp.maxIterations);
   } else {
+    s.deadline = 0.015;  // (the warm deadline then)
     s.constraints = "hard";
     s.options["linear_solver"] = "mumps";
     s.timeModel = {2.5e-3, 2.4e-3};
@@ -252,7 +255,7 @@ void BM_InfeasibleUpdate(benchmark::State& st) {
   st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
   st.counters["iterations"] = r.iterations / r.updates;
   st.counters["plans"] = r.updates - r.failures;
-  std::string label = after ? "elastic, ldlt, cold deadline 20 ms:" : "hard, mumps, its time model then:";
+  std::string label = after ? "elastic, ldlt, deadlines 19.35 ms:" : "hard, mumps, its time model then:";
   for (const auto& [name, count] : statuses) label += " " + name + " " + std::to_string(count);
   st.SetLabel(label);
 }

@@ -1,5 +1,5 @@
 # The Ipopt MPC (ocp::IpoptSettings). Options keep Ipopt's own names; one Ipopt rejects is an error.
-deadline: 0.015          # s per warm-started update (the MPC period is 0.02 s); 0: none. Model clock: an
+deadline: 0.02           # s per warm-started update (the MPC period); 0: none. Model clock: an
                          #   iteration budget from time_model; wall clock (real-time runs): a time limit
 cold_deadline: 0.1       # s for a cold start (first update, after a failure): it seeds the warm starts
 time_model:              # declared compute time of an update, setup + per_iteration × iterations (s)

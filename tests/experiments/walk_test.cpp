@@ -346,8 +346,8 @@ TEST(ClosedLoop, AtOnePointTwoMetresPerSecondIpoptPlansNearlyEveryUpdateWithinIt
   config.controller.solver = "ipopt";
   const WalkSummary s = walk(config, "fast-ipopt");
   EXPECT_FALSE(s.fell) << s.dampingReason;
-  // measured 8 of 550 (each a warm solve stopped at its 15-iteration deadline with the elastic
-  // kinematic rows active; the DDP plan stood in); 1 of 550 with mpc_state: com
+  // measured 3 of 550 (each a warm solve stopped at its 20-iteration budget with the elastic
+  // kinematic rows active; the DDP plan stood in); 8 with a 15 ms warm deadline
   EXPECT_LE(s.stats.primaryFailures, s.stats.mpcUpdates / 50);
   std::ifstream log(runFolder("fast-ipopt") + "/mpc.csv");
   std::string line;

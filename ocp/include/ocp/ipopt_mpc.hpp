@@ -18,8 +18,9 @@ std::mutex& ipoptMutex();
 /// a string, whichever Ipopt accepts; an option Ipopt rejects is an error naming it).
 struct IpoptSettings {
   /// s per warm-started update (Ipopt 3.11 has no deadline of its own); 0: none. On the model clock it
-  /// is an iteration budget, timeModel.iterationsWithin(deadline); on the wall clock, a time limit.
-  double deadline = 0.015;
+  /// is an iteration budget, timeModel.iterationsWithin(deadline); on the wall clock, a time limit. The
+  /// MPC period: the controller caps it at its mpc_budget (less the DDP's time when that is solved first).
+  double deadline = 0.02;
   /// s for a cold start (the first update, or after a failure), likewise; 0: none. Longer than
   /// `deadline`, so that a cold start can finish and seed the warm starts (the caller may still reject
   /// the late plan and use its fallback meanwhile).
