@@ -183,8 +183,7 @@ TEST(IpoptMpc, ASeedFromTheDdpPlanReachesTheSameOptimumInFewerIterations) {
   const MpcSolution& a = seeded.update(in, gait);
   const MpcSolution& b = reference.update(in, gait);
   ASSERT_TRUE(a.ok && b.ok) << a.status << " / " << b.status;
-  double dx = 0.0;
-  for (std::size_t k = 0; k < a.states.size(); ++k) dx = std::max(dx, (a.states[k] - b.states[k]).cwiseAbs().maxCoeff());
+  const double dx = distance(a, b);
   // (slower than from the reference, 107 iterations against 26 at tol 1e-10: the controller seeds only
   // with DDP plans that meet every hard constraint)
   std::printf("seeded by a DDP plan violating the pyramid by %.1e N: %d iterations (from the reference %d), friction "
