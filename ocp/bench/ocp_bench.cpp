@@ -201,7 +201,7 @@ void BM_IpoptSeededUpdate(benchmark::State& st) {
     ddp.reset();
     for (int k = 0; k < n; ++k) {
       const MpcSolution& d = ddp.update(rec.inputs[k], gait);
-      if (d.ok && frictionViolation(f, d) <= 0.0 && kinematicViolation(f, d) <= 0.0) mpc.seed(d), ++seeded;
+      if (meetsHardConstraints(f, d)) mpc.seed(d), ++seeded;
       const MpcSolution& s = mpc.update(rec.inputs[k], gait);
       ipopt.push_back(s.solveSeconds);
       ddpSeconds.push_back(d.solveSeconds);

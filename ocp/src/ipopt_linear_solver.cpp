@@ -81,10 +81,11 @@ void ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double*
     }
     iw[0] = *nz;
     iw[1] = 0;
-    long last = *n >= 2 && ikeep[0] == kKeepMagic ? (static_cast<long>(ikeep[3]) | (static_cast<long>(ikeep[4]) << 31)) : 0;
+    const bool keeps = *n >= 2 && ikeep[0] == kKeepMagic;  // (IKEEP has 3 N entries)
+    long last = keeps ? static_cast<long>(ikeep[3]) | (static_cast<long>(ikeep[4]) << 31) : 0;
     const ldlt::Result r = ldlt::factorize(p, a, u, a + *nz, static_cast<long>(*la) - *nz, iw + kPrefix,
-                                           static_cast<long>(*liw) - kPrefix, *n >= 2 ? &last : nullptr);
-    if (*n >= 2) ikeep[3] = static_cast<int>(last & 0x7fffffff), ikeep[4] = static_cast<int>(last >> 31);
+                                           static_cast<long>(*liw) - kPrefix, keeps ? &last : nullptr);
+    if (keeps) ikeep[3] = static_cast<int>(last & 0x7fffffff), ikeep[4] = static_cast<int>(last >> 31);
     if (r.nonFinite >= 0) {  // Ipopt: a fatal error of the linear solver, the solve ends
       info[0] = -1;
       return;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "centroidal_nlp.hpp"
 #include "ipopt_common.hpp"
@@ -29,7 +30,8 @@ struct IpoptMpc::Impl {
   SolveClock clock;
   int maxIter = 3000;  // Ipopt's max_iter of the options
   MpcSolution seedPlan;  // seed(): the next update's starting point
-  bool seeded = false, seededStart = false;
+  bool seeded = false;
+  enum class Start { Cold, Warm, Seeded };
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<CentroidalNlp> nlp;
   Horizon horizon;
@@ -70,19 +72,18 @@ struct IpoptMpc::Impl {
     app = nullptr;
   }
 
-  // The starting point: the seed plan if one was given (seed()); else the previous solution shifted
-  // by one node (node k ← node k + 1), by role; where there is none, the reference, m g / n_c, zero
-  // multipliers.
-  // The cold start, then wherever the previous horizon has the same role one node later (node k ← k + 1),
-  // its primal and dual values: the shifted warm start.
-  void startingPoint() {
+  // The starting point: the seed plan if one was given (seed()); else the cold start (the reference,
+  // m g / n_c, zero multipliers) overwritten wherever the previous horizon has the same role one node
+  // later (node k ← k + 1) by its primal and dual values: the shifted warm start.
+  Start startingPoint() {
     CentroidalNlp& p = *nlp;
     p.coldStart(horizon);
-    seededStart = seeded;
-    seeded = false;
-    if (seededStart) return startFromSeed();
+    if (std::exchange(seeded, false)) {
+      startFromSeed();
+      return Start::Seeded;
+    }
     p.initialiseDuals = settings.warmStart && prev.valid;
-    if (!p.initialiseDuals) return;
+    if (!p.initialiseDuals) return Start::Cold;
     // the previous plan on the branch of x0's yaw (a heading that crossed ±π since then)
     const double yawOffset = yawUnwrapOffset(horizon.xref[0][5], prev.x[1][5]);
     for (int k = 0; k <= N; ++k) {
@@ -119,6 +120,7 @@ struct IpoptMpc::Impl {
         }
       }
     }
+    return Start::Warm;
   }
 
   // The seed plan's states, footholds and forces (ray weights with t = w₀ − w₁ − w₂ + w₃ = 0, at least
@@ -175,13 +177,14 @@ struct IpoptMpc::Impl {
     }
   }
 
-  // warm: from the previous solution (else seeded, or cold: the cold deadline)
-  Ipopt::ApplicationReturnStatus solve(bool warm) {
+  // Only a warm start has the warm deadline; a seeded one starts like it, at its own barrier.
+  Ipopt::ApplicationReturnStatus solve(Start start) {
     const auto lock = solverLock(settings);
-    setOption(*app->Options(), "warm_start_init_point", warm || seededStart ? "yes" : "no");
+    const bool warm = start == Start::Warm;
+    setOption(*app->Options(), "warm_start_init_point", start == Start::Cold ? "no" : "yes");
     if (warm) {
       setOptions(*app->Options(), settings.warmOptions);
-    } else if (seededStart) {
+    } else if (start == Start::Seeded) {
       setOptions(*app->Options(), settings.warmOptions);
       app->Options()->SetNumericValue("mu_init", settings.seedMuInit);  // (validated: in (0, 1])
     } else {
@@ -243,9 +246,7 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
   const auto start = std::chrono::steady_clock::now();
   planHorizon(formulation_, input, gait, m.horizon);
   m.nlp->setup(input.x0, m.horizon, input.feet);
-  m.startingPoint();
-  const bool warm = m.nlp->initialiseDuals && !m.seededStart;
-  const Ipopt::ApplicationReturnStatus status = m.solve(warm);
+  const Ipopt::ApplicationReturnStatus status = m.solve(m.startingPoint());
   const CentroidalNlp& p = *m.nlp;
   MpcSolution& s = m.solution;
   s.status = statusName(status, p.deadlineHit);
@@ -276,7 +277,7 @@ std::string IpoptMpc::checkDerivatives(const MpcInput& input, const GaitSchedule
   planHorizon(formulation_, input, gait, m.horizon);
   m.nlp->setup(input.x0, m.horizon, input.feet);
   m.prev.valid = false;
-  m.startingPoint();
+  (void)m.startingPoint();
   for (double& v : m.nlp->x) v += 1e-2;  // away from the reference, where some terms vanish
   m.nlp->zeroSlacks();  // (ρ s would make the objective ~1e4 and drown its small gradient entries in round-off)
   const std::string path = "/tmp/solo12_ipopt_derivative_check_" + std::to_string(::getpid()) + ".txt";

@@ -663,7 +663,7 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   auto weak = [&](int i) { return std::abs(w.diagonal[i]) < u * w.offDiagonalMax[i]; };
   std::shared_ptr<const Symbolic> symbolic;
   if (last && *last != 0) {  // the sequence's previous analysis, while its pairing holds
-    symbolic = analyses.find([&](const Symbolic& s) { return s.serial == *last; });
+    symbolic = analyses.find([&](const Symbolic& s) { return s.serial == *last && s.pattern == pattern; });
     for (int i = 0; symbolic && i < n; ++i) {
       if (!weak(i)) continue;
       const int j = symbolic->partner[i];
@@ -673,7 +673,6 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
         symbolic = nullptr;
       }
     }
-    if (symbolic && symbolic->pattern != pattern) symbolic = nullptr;
   }
   if (!symbolic) {
     for (int i : P.byDegree) {

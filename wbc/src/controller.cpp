@@ -158,8 +158,7 @@ struct Controller::Impl {
     if (seedFirst) {
       b = &solveBackup(in, g, rec);
       // a plan that meets every hard constraint (else Ipopt's own start is the better one)
-      if (b->ok && !rec.backupInjected && !injectFailure && ocp::frictionViolation(formulation, *b) <= 0.0 &&
-          ocp::kinematicViolation(formulation, *b) <= 0.0) {
+      if (!rec.backupInjected && !injectFailure && ocp::meetsHardConstraints(formulation, *b)) {
         static_cast<ocp::IpoptMpc&>(*primary).seed(*b);
       }
     }

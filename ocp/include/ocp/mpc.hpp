@@ -99,5 +99,9 @@ class DdpMpc final : public CentroidalMpc {
 /// the kinematic limit by its states and footholds (m², nodes 1..N).
 double frictionViolation(const CentroidalFormulation& f, const MpcSolution& s);
 double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s);
+/// An ok plan with neither violation: what the controller starts Ipopt from (IpoptMpc::seed).
+inline bool meetsHardConstraints(const CentroidalFormulation& f, const MpcSolution& s) {
+  return s.ok && frictionViolation(f, s) <= 0.0 && kinematicViolation(f, s) <= 0.0;
+}
 
 }  // namespace ocp
