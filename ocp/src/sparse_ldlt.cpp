@@ -288,8 +288,10 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
     }
   }
   const int ns = static_cast<int>(snodeFirst.size());
-  // Relaxed amalgamation (CHOLMOD's rule): a child merges into its parent when the merged front stays
-  // small or adds few explicit zeros. Columns of a node need not be contiguous.
+  // Relaxed amalgamation (after CHOLMOD's rule): a child merges into its parent when the merged front
+  // stays small or adds few explicit zeros. The thresholds: fastest on the footstep MPC's KKT system,
+  // where fronts cost as much in data movement as in arithmetic (fewer merges: less arithmetic, more
+  // fronts). Columns of a node need not be contiguous.
   std::vector<int> sParent(ns, -1), sCols(ns), sRows(ns), into(ns);
   std::vector<long> sTrue(ns);  // true nonzeros of L in the node (its dense trapezoid when fundamental)
   for (int q = 0; q < ns; ++q) {
@@ -311,7 +313,7 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
     const long nc = sCols[q] + sCols[p], nr = sRows[p];
     const long stored = nc * (nc + 1) / 2 + nc * nr;
     const double zeros = static_cast<double>(stored - sTrue[q] - sTrue[p]) / static_cast<double>(stored);
-    const bool merge = nc <= 4 || (nc <= 16 && zeros < 0.8) || (nc <= 48 && zeros < 0.1) || zeros < 0.05;
+    const bool merge = nc <= 4 || (nc <= 16 && zeros < 0.4) || zeros < 0.02;
     if (!merge) continue;
     into[q] = p;
     sCols[p] = static_cast<int>(nc);
@@ -365,6 +367,44 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   {
     std::vector<int> next(s->entryStart.begin(), s->entryStart.end() - 1);
     for (long t = 0; t < nz; ++t) s->entry[next[entryNode[t]]++] = t;
+  }
+  {  // the layout without delays (see Symbolic)
+    std::vector<int> position(n, -1), childStart(nodes + 1, 0), child(nodes);
+    for (int v = 0; v < nodes; ++v) {
+      if (s->parent[v] >= 0) ++childStart[s->parent[v] + 1];
+    }
+    for (int v = 0; v < nodes; ++v) childStart[v + 1] += childStart[v];
+    {
+      std::vector<int> next(childStart.begin(), childStart.end() - 1);
+      for (int v = 0; v < nodes; ++v) {
+        if (s->parent[v] >= 0) child[next[s->parent[v]]++] = v;
+      }
+    }
+    s->entryOffset.resize(nz);
+    s->relative.resize(s->rows.size());
+    s->runStart.assign(nodes + 1, 0);
+    std::vector<std::vector<int>> runsOf(nodes);
+    for (int v = 0; v < nodes; ++v) {
+      int f = 0;
+      for (int q = s->colStart[v]; q < s->colStart[v + 1]; ++q) position[s->cols[q]] = f++;
+      for (int q = s->rowStart[v]; q < s->rowStart[v + 1]; ++q) position[s->rows[q]] = f++;
+      for (int e = s->entryStart[v]; e < s->entryStart[v + 1]; ++e) {
+        const int a = position[P.entryRow[s->entry[e]]], b = position[P.entryCol[s->entry[e]]];
+        s->entryOffset[e] = std::max(a, b) + static_cast<long>(std::min(a, b)) * f;
+      }
+      for (int c = childStart[v]; c < childStart[v + 1]; ++c) {
+        const int u = child[c];
+        for (int q = s->rowStart[u]; q < s->rowStart[u + 1]; ++q) {
+          s->relative[q] = position[s->rows[q]];
+          if (q == s->rowStart[u] || s->relative[q] != s->relative[q - 1] + 1) runsOf[u].push_back(q - s->rowStart[u]);
+        }
+      }
+      for (int q = s->colStart[v]; q < s->colStart[v + 1]; ++q) position[s->cols[q]] = -1;
+      for (int q = s->rowStart[v]; q < s->rowStart[v + 1]; ++q) position[s->rows[q]] = -1;
+    }
+    for (int v = 0; v < nodes; ++v) s->runStart[v + 1] = s->runStart[v] + static_cast<int>(runsOf[v].size());
+    s->runs.reserve(s->runStart[nodes]);
+    for (const auto& r : runsOf) s->runs.insert(s->runs.end(), r.begin(), r.end());
   }
   s->reals = 0;
   s->ints = kHeader + nodes;
@@ -422,7 +462,7 @@ struct Workspace {
   std::vector<int> map, stackIndices, index, pivot, partner, location;
   struct Block {
     long values, indices;
-    int m, delayed;
+    int m, delayed, node;
   };
   std::vector<Block> stack;
 };
@@ -717,32 +757,56 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
       for (int q = 0; q < w.stack[c].delayed; ++q) index[l++] = w.stackIndices[w.stack[c].indices + q];
     }
     for (int q = s.rowStart[v]; q < s.rowStart[v + 1]; ++q) index[l++] = s.rows[q];
-    for (int q = 0; q < f; ++q) w.map[index[q]] = q;
     auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
-    for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) {
-      const long t = s.entry[e];
-      const int a = w.map[P.entryRow[t]], b = w.map[P.entryCol[t]];
-      at(std::max(a, b), std::min(a, b)) += values[t];
-    }
-    for (size_t c = firstChild; c < w.stack.size(); ++c) {  // extend-add of the children's Schur complements
-      const Workspace::Block& blk = w.stack[c];
-      const int* ci = &w.stackIndices[blk.indices];
-      const double* cv = &w.stackValues[blk.values];
-      int* loc = w.location.data();
-      bool increasing = true;
-      for (int a = 0; a < blk.m; ++a) {
-        loc[a] = w.map[ci[a]];
-        increasing = increasing && (a == 0 || loc[a] > loc[a - 1]);
-      }
-      for (int a = 0; a < blk.m; ++a) {
-        const double* src = cv + static_cast<long>(a) * blk.m;
-        if (increasing) {  // (no delayed pivots in between: the child's order is the parent's)
-          double* dst = F + static_cast<long>(loc[a]) * f;
-          for (int b = a; b < blk.m; ++b) dst[loc[b]] += src[b];
-        } else {
-          for (int b = a; b < blk.m; ++b) at(std::max(loc[a], loc[b]), std::min(loc[a], loc[b])) += src[b];
+    if (ndel == 0) {  // the analysis' layout: its precomputed positions; extend-add along runs
+      for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) F[s.entryOffset[e]] += values[s.entry[e]];
+      for (size_t c = firstChild; c < w.stack.size(); ++c) {
+        const Workspace::Block& blk = w.stack[c];
+        const int m = blk.m;
+        const double* cv = &w.stackValues[blk.values];
+        const int* rel = &s.relative[s.rowStart[blk.node]];
+        const int* run = &s.runs[s.runStart[blk.node]];
+        const int runs = s.runStart[blk.node + 1] - s.runStart[blk.node];
+        int r0 = 0;
+        for (int a = 0; a < m; ++a) {
+          while (r0 + 1 < runs && run[r0 + 1] <= a) ++r0;
+          const double* src = cv + static_cast<long>(a) * m;
+          double* dst = F + static_cast<long>(rel[a]) * f;
+          for (int r = r0; r < runs; ++r) {
+            const int b0 = std::max(run[r], a), b1 = r + 1 < runs ? run[r + 1] : m;
+            double* d = dst + (rel[run[r]] - run[r]);
+            for (int b = b0; b < b1; ++b) d[b] += src[b];
+          }
         }
       }
+    } else {  // delayed columns shift the layout: positions through the map
+      for (int q = 0; q < f; ++q) w.map[index[q]] = q;
+      for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) {
+        const long t = s.entry[e];
+        const int a = w.map[P.entryRow[t]], b = w.map[P.entryCol[t]];
+        at(std::max(a, b), std::min(a, b)) += values[t];
+      }
+      for (size_t c = firstChild; c < w.stack.size(); ++c) {  // extend-add of the children's Schur complements
+        const Workspace::Block& blk = w.stack[c];
+        const int* ci = &w.stackIndices[blk.indices];
+        const double* cv = &w.stackValues[blk.values];
+        int* loc = w.location.data();
+        bool increasing = true;
+        for (int a = 0; a < blk.m; ++a) {
+          loc[a] = w.map[ci[a]];
+          increasing = increasing && (a == 0 || loc[a] > loc[a - 1]);
+        }
+        for (int a = 0; a < blk.m; ++a) {
+          const double* src = cv + static_cast<long>(a) * blk.m;
+          if (increasing) {  // (no delayed pivots in between: the child's order is the parent's)
+            double* dst = F + static_cast<long>(loc[a]) * f;
+            for (int b = a; b < blk.m; ++b) dst[loc[b]] += src[b];
+          } else {
+            for (int b = a; b < blk.m; ++b) at(std::max(loc[a], loc[b]), std::min(loc[a], loc[b])) += src[b];
+          }
+        }
+      }
+      for (int q = 0; q < f; ++q) w.map[index[q]] = -1;
     }
     if (nchild > 0) {
       stackValues = w.stack[firstChild].values;
@@ -781,12 +845,11 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
         std::memcpy(dst + static_cast<long>(b) * m + b, &at(k + b, k + b), sizeof(double) * (m - b));
       }
       std::memcpy(&w.stackIndices[stackIndices], index + k, sizeof(int) * m);
-      w.stack.push_back({stackValues, stackIndices, m, nfs - k});
+      w.stack.push_back({stackValues, stackIndices, m, nfs - k, v});
       stackValues += static_cast<long>(m) * m, stackIndices += m;
     } else if (!root) {
-      w.stack.push_back({stackValues, stackIndices, 0, 0});
+      w.stack.push_back({stackValues, stackIndices, 0, 0, v});
     }
-    for (int q = 0; q < f; ++q) w.map[index[q]] = -1;
   }
   res.reals = realPos;
   res.ints = intPos;

@@ -38,9 +38,9 @@ Inertia eigenInertia(const Eigen::MatrixXd& a, double relTol = 1e-10) {
   return in;
 }
 
-// Factorises, compares the inertia with the eigenvalues' and the solution with a dense solve.
-// Eigenvalues below eigenTol of the largest count as zero.
-void expectMatchesDense(const Triplets& t, const char* what, double threshold = 0.01, double eigenTol = 1e-10) {
+// Factorises, compares the inertia with the eigenvalues' and the solution with a dense solve; returns
+// the delayed pivots. Eigenvalues below eigenTol of the largest count as zero.
+int expectMatchesDense(const Triplets& t, const char* what, double threshold = 0.01, double eigenTol = 1e-10) {
   SCOPED_TRACE(what);
   ocp::SparseLdlt ldlt;
   ldlt.analyse(t.n, t.rows, t.cols);
@@ -50,7 +50,7 @@ void expectMatchesDense(const Triplets& t, const char* what, double threshold = 
   EXPECT_EQ(ldlt.rank(), t.n - in.zero);
   EXPECT_EQ(regular, in.zero == 0);
   EXPECT_EQ(ldlt.negativeEigenvalues(), in.negative);
-  if (in.zero > 0) return;
+  if (in.zero > 0) return ldlt.delayedPivots();
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
   Eigen::VectorXd b(t.n);
@@ -60,6 +60,7 @@ void expectMatchesDense(const Triplets& t, const char* what, double threshold = 
   const Eigen::VectorXd xDense = a.fullPivLu().solve(b);
   EXPECT_LT((a * x - b).norm(), 1e-9 * (a.norm() * x.norm() + b.norm()));
   EXPECT_LT((x - xDense).norm(), 1e-8 * xDense.norm() * std::max(1.0, a.norm() * a.inverse().norm() * 1e-6));
+  return ldlt.delayedPivots();
 }
 
 Triplets randomSymmetric(int n, double density, double zeroDiagonalShare, unsigned seed) {
@@ -136,6 +137,16 @@ TEST(SparseLdlt, KktShapedMatricesMatchEigenvalues) {
   // the pivot threshold Ipopt may raise (ma27_pivtol up to ma27_pivtolmax)
   expectMatchesDense(kkt(80, 50, 0.0, 99), "kkt u=0.5", 0.5);
   expectMatchesDense(kkt(80, 50, 0.0, 98), "kkt u=1e-8", 1e-8);
+}
+
+// A front that receives no delayed column is assembled from the positions the analysis precomputed;
+// one that does, through a map of its variables. The same matrix both ways, each against dense.
+TEST(SparseLdlt, FrontsWithAndWithoutDelayedColumnsAssembleAlike) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Triplets t = kkt(80, 50, 0.0, 200 + seed);
+    EXPECT_EQ(expectMatchesDense(t, "precomputed layout", 1e-8), 0);
+    EXPECT_GT(expectMatchesDense(t, "delayed columns", 0.5), 0);
+  }
 }
 
 TEST(SparseLdlt, SingularMatricesReportTheirRank) {
