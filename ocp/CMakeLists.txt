@@ -19,12 +19,16 @@ function(solo_ocp_library name robot_library)
     src/ipopt_mpc.cpp
     src/offline.cpp
     src/sparse_ldlt.cpp
-    src/ipopt_linear_solver.cpp)
+    src/ipopt_linear_solver.cpp
+    src/ipopt_timers.cpp)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_include_directories(${name} PRIVATE ${AMD_INCLUDE_DIR})
   target_link_libraries(${name} PUBLIC ${robot_library} PRIVATE PkgConfig::IPOPT ${AMD_LIBRARY} $<BUILD_INTERFACE:solo_warnings>)
   target_compile_definitions(${name} PUBLIC $<BUILD_INTERFACE:SOLO_OCP_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs">)
+  # Ipopt's task timers are ours (src/ipopt_timers.cpp), referenced by libipopt alone: every binary
+  # linking this library pulls them in.
+  target_link_options(${name} INTERFACE "LINKER:--undefined=_ZN5Ipopt7CpuTimeEv" "LINKER:--undefined=_ZN5Ipopt7SysTimeEv")
 endfunction()
 
 solo_ocp_library(ocp solo::robot)

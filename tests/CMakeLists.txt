@@ -46,6 +46,13 @@ foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_mode
   add_test(NAME tools.${tool}.Help COMMAND bash -c "out=$($<TARGET_FILE:${tool}> --help) && grep -q '^usage: ' <<< \"$out\"")
 endforeach()
 
+# Ipopt's task timers are ours (ocp/src/ipopt_timers.cpp) in every tool that solves with Ipopt: exported
+# by the executable, where libipopt's calls bind
+foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_run)
+  add_test(NAME tools.${tool}.ExportsIpoptsTaskTimers
+           COMMAND bash -c "nm -D --defined-only $<TARGET_FILE:${tool}> | grep -q ' T _ZN5Ipopt7CpuTimeEv$'")
+endforeach()
+
 # The CMake package: installed into a fresh prefix, an outside project built against it and run (not
 # in a sanitizer build: the outside project does not link the sanitizers' runtime)
 if(NOT SOLO_SANITIZE)

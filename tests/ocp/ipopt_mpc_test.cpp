@@ -1,6 +1,7 @@
 #include "ocp/ipopt_mpc.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <map>
 #include <thread>
@@ -9,6 +10,11 @@
 #include "support/ocp_fixture.hpp"
 
 using namespace ocp;
+
+namespace Ipopt {  // (coin/IpUtils.hpp: the clocks Ipopt's task timers read; ours, ocp/src/ipopt_timers.cpp)
+double CpuTime();
+double SysTime();
+}  // namespace Ipopt
 
 namespace {
 
@@ -485,3 +491,34 @@ TEST(IpoptMpc, AnOptionIpoptRejectsIsNamed) {
 }
 
 }  // namespace
+
+// Ipopt 3.11 reads two CPU clocks (a getrusage each) at every timed task's start and end; ours serve
+// such a pair with one sample of this thread's CPU time. Counted, not timed.
+TEST(IpoptMpc, IpoptsTaskTimersTakeOneSampleOfThisThreadsClockPerPairOfReadings) {
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  rusage before{}, after{};
+  getrusage(RUSAGE_THREAD, &before);
+  const long s0 = ipoptTimerSamplesOnThisThread();
+  const double user = Ipopt::CpuTime(), sys = Ipopt::SysTime();
+  EXPECT_EQ(ipoptTimerSamplesOnThisThread() - s0, 1);
+  getrusage(RUSAGE_THREAD, &after);
+  EXPECT_GE(user, seconds(before.ru_utime));  // this thread's clocks, between two readings of them
+  EXPECT_LE(user, seconds(after.ru_utime));
+  EXPECT_GE(sys, seconds(before.ru_stime));
+  EXPECT_LE(sys, seconds(after.ru_stime));
+  const long s1 = ipoptTimerSamplesOnThisThread();
+  (void)Ipopt::CpuTime();
+  (void)Ipopt::CpuTime();  // a reading without its partner takes its own sample
+  (void)Ipopt::SysTime();
+  EXPECT_EQ(ipoptTimerSamplesOnThisThread() - s1, 2);
+  // Ipopt calls ours (libipopt binds to them through its PLT): a solve takes samples
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  IpoptMpc mpc(f, IpoptSettings{});
+  const long s2 = ipoptTimerSamplesOnThisThread();
+  const MpcSolution& sol = mpc.update(standingInput({0.3, 0.0, 0.0}), GaitSchedule(GaitType::Trot));
+  ASSERT_TRUE(sol.ok) << sol.status;
+  const long samples = ipoptTimerSamplesOnThisThread() - s2;
+  std::printf("one cold update (%d iterations): %ld samples of the CPU clocks by Ipopt's timers\n", sol.iterations, samples);
+  EXPECT_GT(samples, 10 * sol.iterations);
+  EXPECT_GT(mpc.lastTiming().total, 0.0);
+}

@@ -14,6 +14,11 @@ namespace ocp {
 /// destruction of every Ipopt application, holds this lock. Our "ldlt" (the default) needs none.
 std::mutex& ipoptMutex();
 
+/// The CPU-time samples (getrusage calls) Ipopt's task timers took on this thread. Ipopt 3.11 reads the
+/// clock twice per timed task start and end; ours (ocp/src/ipopt_timers.cpp) serves each such pair with one
+/// sample of this thread's CPU time.
+long ipoptTimerSamplesOnThisThread();
+
 /// Ipopt's options by Ipopt's own names (values as text: each is applied as an integer, a number or
 /// a string, whichever Ipopt accepts; an option Ipopt rejects is an error naming it).
 struct IpoptSettings {
