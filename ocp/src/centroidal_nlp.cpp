@@ -135,7 +135,41 @@ void CentroidalNlp::probeSparsity() {
   for (double& v : lam) v = uni(rng);
   const int nxa = f_.nx();
   nnzJac_ = 0;
-  std::unordered_map<long long, int> slots;
+  // The Hessian's entries (row ≥ col), each once. A pair of variables that are not both in several
+  // nodes' blocks (the footholds are) comes from one node, once; the others go through an
+  // open-addressing table (members, reused: no allocation once the sizes are reached).
+  sharedVariable_.assign(n_, 0);
+  std::size_t bound = 0;
+  for (const Node& nd : nodes_) {
+    for (int c = 0; c < nxa + nd.nl(); ++c) {
+      if (nd.localToGlobal[c] >= 0 && sharedVariable_[nd.localToGlobal[c]] < 2) ++sharedVariable_[nd.localToGlobal[c]];
+    }
+  }
+  for (const Node& nd : nodes_) {
+    std::size_t shared = 0;
+    for (int c = 0; c < nxa + nd.nl(); ++c) shared += nd.localToGlobal[c] >= 0 && sharedVariable_[nd.localToGlobal[c]] > 1;
+    bound += shared * (shared + 1) / 2;
+  }
+  std::size_t capacity = 64;
+  while (capacity < 2 * bound) capacity *= 2;
+  sharedPairs_.assign(capacity, {-1, -1});
+  const int shift = 64 - __builtin_ctzll(capacity);
+  auto slotOf = [&](int row, int col) -> int {  // the entry's index, a new one if unseen
+    const bool shared = sharedVariable_[row] > 1 && sharedVariable_[col] > 1;
+    const long long key = pairKey(row, col);
+    for (std::size_t h = (static_cast<unsigned long long>(key) * 0x9e3779b97f4a7c15ULL) >> shift; shared;
+         h = (h + 1) & (capacity - 1)) {
+      auto& [k, slot] = sharedPairs_[h];
+      if (k == key) return slot;
+      if (k == -1) {
+        k = key, slot = static_cast<int>(hessRow_.size());
+        break;
+      }
+    }
+    hessRow_.push_back(row);
+    hessCol_.push_back(col);
+    return static_cast<int>(hessRow_.size()) - 1;
+  };
   hessRow_.clear();
   hessCol_.clear();
   LocalMatrix H;
@@ -181,13 +215,7 @@ void CentroidalNlp::probeSparsity() {
       for (int b = 0; b <= a; ++b) {
         const int ga = nd.localToGlobal[a], gb = nd.localToGlobal[b];
         if (H(a, b) == 0.0 || ga < 0 || gb < 0) continue;
-        const int row = std::max(ga, gb), col = std::min(ga, gb);
-        const auto [it, fresh] = slots.emplace(pairKey(row, col), static_cast<int>(hessRow_.size()));
-        if (fresh) {
-          hessRow_.push_back(row);
-          hessCol_.push_back(col);
-        }
-        nd.hessian.push_back({a, b, it->second});
+        nd.hessian.push_back({a, b, slotOf(std::max(ga, gb), std::min(ga, gb))});
       }
     }
   }

@@ -3,7 +3,6 @@
 #include <coin/IpTNLP.hpp>
 
 #include <chrono>
-#include <unordered_map>
 #include <vector>
 
 #include "ocp/ipopt_mpc.hpp"
@@ -129,6 +128,10 @@ class CentroidalNlp final : public Ipopt::TNLP {
   std::vector<Node> nodes_;
   int n_ = 0, m_ = 0, nnzJac_ = 0, nnzHess_ = 0;
   std::vector<int> hessRow_, hessCol_;
+  // probeSparsity's scratch: per variable, in how many nodes' blocks (up to 2); the Hessian entries of
+  // pairs of shared variables, (row, col) key → entry
+  std::vector<unsigned char> sharedVariable_;
+  std::vector<std::pair<long long, int>> sharedPairs_;
   std::vector<int> nonNegative_;  // the ray weights and, elastic, the slacks (≥ 0)
   LocalMatrix Hlocal_;  // evaluation scratch (bounded: eval_* do not allocate)
 };
