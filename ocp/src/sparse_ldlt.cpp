@@ -382,8 +382,6 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
     }
     s->entryOffset.resize(nz);
     s->relative.resize(s->rows.size());
-    s->runStart.assign(nodes + 1, 0);
-    std::vector<std::vector<int>> runsOf(nodes);
     for (int v = 0; v < nodes; ++v) {
       int f = 0;
       for (int q = s->colStart[v]; q < s->colStart[v + 1]; ++q) position[s->cols[q]] = f++;
@@ -394,17 +392,18 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
       }
       for (int c = childStart[v]; c < childStart[v + 1]; ++c) {
         const int u = child[c];
-        for (int q = s->rowStart[u]; q < s->rowStart[u + 1]; ++q) {
-          s->relative[q] = position[s->rows[q]];
-          if (q == s->rowStart[u] || s->relative[q] != s->relative[q - 1] + 1) runsOf[u].push_back(q - s->rowStart[u]);
-        }
+        for (int q = s->rowStart[u]; q < s->rowStart[u + 1]; ++q) s->relative[q] = position[s->rows[q]];
       }
       for (int q = s->colStart[v]; q < s->colStart[v + 1]; ++q) position[s->cols[q]] = -1;
       for (int q = s->rowStart[v]; q < s->rowStart[v + 1]; ++q) position[s->rows[q]] = -1;
     }
-    for (int v = 0; v < nodes; ++v) s->runStart[v + 1] = s->runStart[v] + static_cast<int>(runsOf[v].size());
-    s->runs.reserve(s->runStart[nodes]);
-    for (const auto& r : runsOf) s->runs.insert(s->runs.end(), r.begin(), r.end());
+    s->runStart.assign(nodes + 1, 0);  // a run starts at a row that does not follow its predecessor
+    for (int u = 0; u < nodes; ++u) {
+      s->runStart[u + 1] = s->runStart[u];
+      for (int q = s->rowStart[u]; q < s->rowStart[u + 1]; ++q) {
+        if (q == s->rowStart[u] || s->relative[q] != s->relative[q - 1] + 1) s->runs.push_back(q - s->rowStart[u]), ++s->runStart[u + 1];
+      }
+    }
   }
   s->reals = 0;
   s->ints = kHeader + nodes;
