@@ -137,7 +137,7 @@ const char* solverName(int64_t s) { return s == 0 ? "ldlt" : "mumps"; }
 
 // The Ipopt hard-constraint MPC on the same recorded inputs: warm-started (arg 1 = 1) or cold, no deadline
 // (full solves to tol 1e-6), with our linear solver (arg 2 = 0) or MUMPS (1). Counters: per-update
-// median, p99 (ms), iterations, failures, the CPU-clock samples (system calls) of Ipopt's task timers.
+// median, p99 (ms), iterations, failures, the clock readings of Ipopt's task timers.
 void BM_IpoptMpcUpdate(benchmark::State& st) {
   const Variant variant = static_cast<Variant>(st.range(0));
   const bool warm = st.range(1) == 1;
@@ -151,7 +151,7 @@ void BM_IpoptMpcUpdate(benchmark::State& st) {
   ReplayStats r;
   IpoptMpc::Timing share;  // Ipopt's timers summed over the replay, as shares of its total
   const long factorisationsBefore = SparseLdlt::factorisationsOnThisThread();
-  const long samplesBefore = ipoptTimerSamplesOnThisThread();
+  const long readingsBefore = ipoptTimerReadingsOnThisThread();
   for (auto _ : st) {
     replay(mpc, rec, r, warm ? -1 : 100, warm, [&](const MpcSolution&) {
       const IpoptMpc::Timing t = mpc.lastTiming();
@@ -167,7 +167,7 @@ void BM_IpoptMpcUpdate(benchmark::State& st) {
   st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
   st.counters["iterations"] = r.iterations / r.updates;
   st.counters["failures"] = r.failures;
-  st.counters["clock_samples"] = static_cast<double>(ipoptTimerSamplesOnThisThread() - samplesBefore) / r.updates;
+  st.counters["timer_readings"] = static_cast<double>(ipoptTimerReadingsOnThisThread() - readingsBefore) / r.updates;
   if (st.range(2) == 0) {
     st.counters["factorisations"] = static_cast<double>(SparseLdlt::factorisationsOnThisThread() - factorisationsBefore) / r.updates;
   }

@@ -1,61 +1,34 @@
 // Ipopt's task timers, with our definitions. Ipopt 3.11 times every task of every iteration
-// (TimedTask::Start and End) with Ipopt::CpuTime() and Ipopt::SysTime(), each a getrusage system call on
-// the whole process: about 290 calls per footstep MPC update, 14 % of a seeded one, and 3.11 has no
-// option to stop them (3.14's timing_statistics). Both are exported functions that libipopt calls
-// through its PLT, so these definitions, linked into every binary that links ocp (ocp/CMakeLists.txt),
-// replace Ipopt's: the calling thread's user and system CPU time (RUSAGE_THREAD: a solve's own time,
-// even while other threads run), one getrusage for a pair of readings taken together (Start and End
-// each read both, back to back).
-#include <sys/resource.h>
-
+// (TimedTask::Start and End) with Ipopt::CpuTime() and Ipopt::SysTime(), each a getrusage system call:
+// about 290 per footstep MPC update, and 3.11 has no option to stop them (3.14's timing_statistics). In a
+// virtual machine a system call costs microseconds: even one getrusage per pair of readings took 13–20 %
+// of a seeded update (measured, README). Both are exported functions that libipopt calls through its
+// PLT, so these definitions, linked into every binary that links ocp (ocp/CMakeLists.txt), replace
+// Ipopt's, and make no system call: CpuTime() reads the monotonic clock (vDSO), SysTime() is 0. Ipopt's
+// "CPU" times (print_timing_statistics, its summary) are therefore elapsed times: a solve's CPU time
+// while its thread runs unpreempted, more when it is not; its max_cpu_time limits elapsed time.
 #include <ctime>
 
 #include "ocp/ipopt_mpc.hpp"
 
 namespace {
-
-struct Sample {
-  double user = 0.0, sys = 0.0, at = 0.0;  // CPU times (s); when taken (s, monotonic clock)
-  bool userUnread = false, sysUnread = false;
-  long count = 0;
-};
-thread_local Sample sample;
-
-constexpr double kPair = 1e-5;  // s: a second reading within this of the first is served by its sample
-
-double monotonic() {
-  timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);  // (vDSO: no system call)
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); }
-
-void take() {
-  rusage r;
-  getrusage(RUSAGE_THREAD, &r);
-  sample.user = seconds(r.ru_utime), sample.sys = seconds(r.ru_stime), sample.at = monotonic();
-  ++sample.count;
-}
-
+thread_local long readings = 0;
 }  // namespace
 
 namespace Ipopt {
 
 double CpuTime() {
-  if (sample.userUnread && monotonic() - sample.at < kPair) return sample.userUnread = false, sample.user;
-  take();
-  sample.sysUnread = true, sample.userUnread = false;
-  return sample.user;
+  ++readings;
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double SysTime() {
-  if (sample.sysUnread && monotonic() - sample.at < kPair) return sample.sysUnread = false, sample.sys;
-  take();
-  sample.userUnread = true, sample.sysUnread = false;
-  return sample.sys;
+  ++readings;
+  return 0.0;
 }
 
 }  // namespace Ipopt
 
-long ocp::ipoptTimerSamplesOnThisThread() { return sample.count; }
+long ocp::ipoptTimerReadingsOnThisThread() { return readings; }

@@ -1,7 +1,7 @@
 #include "ocp/ipopt_mpc.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
+#include <ctime>
 
 #include <map>
 #include <thread>
@@ -492,33 +492,32 @@ TEST(IpoptMpc, AnOptionIpoptRejectsIsNamed) {
 
 }  // namespace
 
-// Ipopt 3.11 reads two CPU clocks (a getrusage each) at every timed task's start and end; ours serve
-// such a pair with one sample of this thread's CPU time. Counted, not timed.
-TEST(IpoptMpc, IpoptsTaskTimersTakeOneSampleOfThisThreadsClockPerPairOfReadings) {
-  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  rusage before{}, after{};
-  getrusage(RUSAGE_THREAD, &before);
-  const long s0 = ipoptTimerSamplesOnThisThread();
-  const double user = Ipopt::CpuTime(), sys = Ipopt::SysTime();
-  EXPECT_EQ(ipoptTimerSamplesOnThisThread() - s0, 1);
-  getrusage(RUSAGE_THREAD, &after);
-  EXPECT_GE(user, seconds(before.ru_utime));  // this thread's clocks, between two readings of them
-  EXPECT_LE(user, seconds(after.ru_utime));
-  EXPECT_GE(sys, seconds(before.ru_stime));
-  EXPECT_LE(sys, seconds(after.ru_stime));
-  const long s1 = ipoptTimerSamplesOnThisThread();
-  (void)Ipopt::CpuTime();
-  (void)Ipopt::CpuTime();  // a reading without its partner takes its own sample
-  (void)Ipopt::SysTime();
-  EXPECT_EQ(ipoptTimerSamplesOnThisThread() - s1, 2);
-  // Ipopt calls ours (libipopt binds to them through its PLT): a solve takes samples
+// Ipopt 3.11 reads two CPU clocks (a getrusage each) at every timed task's start and end; ours read the
+// monotonic clock (no system call) and give 0 for the system time. Counted and compared, not timed.
+TEST(IpoptMpc, IpoptsTaskTimersReadTheMonotonicClock) {
+  auto monotonic = [] {
+    timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  const long r0 = ipoptTimerReadingsOnThisThread();
+  const double before = monotonic(), cpu = Ipopt::CpuTime(), after = monotonic();
+  EXPECT_GE(cpu, before);  // the monotonic clock, between two readings of it
+  EXPECT_LE(cpu, after);
+  EXPECT_EQ(Ipopt::SysTime(), 0.0);
+  EXPECT_EQ(ipoptTimerReadingsOnThisThread() - r0, 2);
+  // Ipopt calls ours (libipopt binds to them through its PLT): a solve reads them, and its timers are of
+  // elapsed time
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
   IpoptMpc mpc(f, IpoptSettings{});
-  const long s2 = ipoptTimerSamplesOnThisThread();
+  const long r1 = ipoptTimerReadingsOnThisThread();
+  const double start = monotonic();
   const MpcSolution& sol = mpc.update(standingInput({0.3, 0.0, 0.0}), GaitSchedule(GaitType::Trot));
+  const double elapsed = monotonic() - start;
   ASSERT_TRUE(sol.ok) << sol.status;
-  const long samples = ipoptTimerSamplesOnThisThread() - s2;
-  std::printf("one cold update (%d iterations): %ld samples of the CPU clocks by Ipopt's timers\n", sol.iterations, samples);
-  EXPECT_GT(samples, 10 * sol.iterations);
+  const long readings = ipoptTimerReadingsOnThisThread() - r1;
+  std::printf("one cold update (%d iterations): %ld readings of the clocks by Ipopt's timers\n", sol.iterations, readings);
+  EXPECT_GT(readings, 10 * sol.iterations);
   EXPECT_GT(mpc.lastTiming().total, 0.0);
+  EXPECT_LE(mpc.lastTiming().total, elapsed);
 }

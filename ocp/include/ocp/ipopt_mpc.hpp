@@ -14,10 +14,10 @@ namespace ocp {
 /// destruction of every Ipopt application, holds this lock. Our "ldlt" (the default) needs none.
 std::mutex& ipoptMutex();
 
-/// The CPU-time samples (getrusage calls) Ipopt's task timers took on this thread. Ipopt 3.11 reads the
-/// clock twice per timed task start and end; ours (ocp/src/ipopt_timers.cpp) serves each such pair with one
-/// sample of this thread's CPU time.
-long ipoptTimerSamplesOnThisThread();
+/// The readings of Ipopt's task-timer clocks (Ipopt::CpuTime, Ipopt::SysTime) on this thread. Ipopt 3.11
+/// reads both at every timed task's start and end; ours (ocp/src/ipopt_timers.cpp) make no system call:
+/// CpuTime is the monotonic clock (Ipopt's CPU-time statistics are elapsed time), SysTime 0.
+long ipoptTimerReadingsOnThisThread();
 
 /// Ipopt's options by Ipopt's own names (values as text: each is applied as an integer, a number or
 /// a string, whichever Ipopt accepts; an option Ipopt rejects is an error naming it).
