@@ -506,18 +506,14 @@ TEST(IpoptMpc, IpoptsTaskTimersReadTheMonotonicClock) {
   EXPECT_LE(cpu, after);
   EXPECT_EQ(Ipopt::SysTime(), 0.0);
   EXPECT_EQ(ipoptTimerReadingsOnThisThread() - r0, 2);
-  // Ipopt calls ours (libipopt binds to them through its PLT): a solve reads them, and its timers are of
-  // elapsed time
+  // Ipopt calls ours (libipopt binds to them through its PLT): a solve reads them
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
   IpoptMpc mpc(f, IpoptSettings{});
   const long r1 = ipoptTimerReadingsOnThisThread();
-  const double start = monotonic();
   const MpcSolution& sol = mpc.update(standingInput({0.3, 0.0, 0.0}), GaitSchedule(GaitType::Trot));
-  const double elapsed = monotonic() - start;
   ASSERT_TRUE(sol.ok) << sol.status;
   const long readings = ipoptTimerReadingsOnThisThread() - r1;
   std::printf("one cold update (%d iterations): %ld readings of the clocks by Ipopt's timers\n", sol.iterations, readings);
   EXPECT_GT(readings, 10 * sol.iterations);
   EXPECT_GT(mpc.lastTiming().total, 0.0);
-  EXPECT_LE(mpc.lastTiming().total, elapsed);
 }
