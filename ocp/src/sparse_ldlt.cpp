@@ -370,10 +370,7 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   }
   {  // the layout without delays (see Symbolic)
     std::vector<int> position(n, -1), childStart(nodes + 1, 0), child(nodes);
-    for (int v = 0; v < nodes; ++v) {
-      if (s->parent[v] >= 0) ++childStart[s->parent[v] + 1];
-    }
-    for (int v = 0; v < nodes; ++v) childStart[v + 1] += childStart[v];
+    for (int v = 0; v < nodes; ++v) childStart[v + 1] = childStart[v] + s->children[v];
     {
       std::vector<int> next(childStart.begin(), childStart.end() - 1);
       for (int v = 0; v < nodes; ++v) {
