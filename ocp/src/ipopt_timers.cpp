@@ -1,8 +1,8 @@
 // Ipopt's task timers, with our definitions. Ipopt 3.11 times every task of every iteration
 // (TimedTask::Start and End) with Ipopt::CpuTime() and Ipopt::SysTime(), each a getrusage system call:
 // about 290 per footstep MPC update, and 3.11 has no option to stop them (3.14's timing_statistics). In a
-// virtual machine a system call costs about a microsecond: with one getrusage per pair of readings a
-// warm footstep update still ran 1.17–1.26× slower (measured, README). Both are exported functions that
+// virtual machine a system call is costly: with one getrusage per pair of readings a warm footstep
+// update still ran 1.17–1.26× slower (measured, README). Both are exported functions that
 // libipopt calls through its PLT, so these definitions, linked into every binary that links ocp
 // (ocp/CMakeLists.txt), replace Ipopt's, and make no system call: CpuTime() reads the monotonic clock
 // (vDSO), SysTime() is 0. Ipopt's "CPU" times (print_timing_statistics, its summary) are therefore
