@@ -17,7 +17,8 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
   const bool footsteps = f_.variant() == Variant::Footsteps;
   const int nxa = f_.nx();
   x0_ = x0;
-  nodes_.assign(N + 1, Node{});
+  nodes_.resize(N + 1);
+  for (Node& nd : nodes_) nd.reset();  // (the entry lists keep their storage: no allocation per update)
   nonNegative_.clear();
   const double mu = f_.config().mu;
   rays_ << mu, mu, -mu, -mu, mu, -mu, mu, -mu, 1.0, 1.0, 1.0, 1.0;
@@ -126,13 +127,62 @@ void CentroidalNlp::nodeHessian(const Node& nd, const StateVector& xa, const Con
   }
 }
 
-void CentroidalNlp::probeSparsity() {
+std::uint32_t CentroidalNlp::shapeOf(const Node& nd) const {
+  std::uint32_t key = 0;
+  for (int i = 0; i < kFeet; ++i) key |= (nd.spec.contacts[i] ? 1u : 0u) << i | (nd.rVar[i] >= 0 ? 1u : 0u) << (4 + i);
+  return key | (nd.x >= 0) << 8 | nd.terminal << 9 | (nd.dyn >= 0) << 10 | (nd.kin >= 0) << 11 | (nd.slacks > 0) << 12;
+}
+
+const CentroidalNlp::LocalPattern& CentroidalNlp::localPattern(const Node& nd) {
+  const std::uint32_t key = shapeOf(nd);
+  for (const auto& [k, pattern] : shapes_) {
+    if (k == key) return pattern;
+  }
   // Structural nonzeros, read off the formulation at a random point with random multipliers.
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   std::vector<double> z(n_), lam(m_);
   for (double& v : z) v = uni(rng);
   for (double& v : lam) v = uni(rng);
+  const int nxa = f_.nx(), nu = nd.nu(), nloc = nxa + nd.nl();
+  LocalPattern p;
+  StateVector xa;
+  ControlVector u;
+  localPoint(nd, z.data(), xa, u);
+  if (nd.dyn >= 0) {
+    MatrixXX Fx(nxa, nxa);
+    MatrixXU Fu(nxa, nu);
+    f_.dynamicsDerivatives(nd.spec, xa, u, Fx, Fu);
+    for (int r = 0; r < 12; ++r) {
+      for (int c = 0; c < nloc; ++c) {
+        const double v = c < nxa ? Fx(r, c) : (Fu.block<1, 3>(r, 3 * ((c - nxa) / kRays)) * rays_.col((c - nxa) % kRays))(0);
+        if (v != 0.0 && nd.localToGlobal[c] >= 0) p.dynamics.push_back({r, c});
+      }
+    }
+  }
+  if (nd.kin >= 0) {
+    for (int i = 0, j = 0; i < kFeet; ++i) {
+      if (!nd.spec.contacts[i]) continue;
+      StateVector g = StateVector::Zero(nxa);
+      f_.kinematic(nd.spec, i, xa, 1.0, &g, nullptr);
+      for (int c = 0; c < nxa; ++c) {
+        if (g[c] != 0.0 && nd.localToGlobal[c] >= 0) p.kinematic.push_back({j, c});
+      }
+      ++j;
+    }
+  }
+  LocalMatrix H;
+  nodeHessian(nd, xa, u, 1.0, lam.data(), H);
+  for (int a = 0; a < nloc; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      if (H(a, b) != 0.0 && nd.localToGlobal[a] >= 0 && nd.localToGlobal[b] >= 0) p.hessian.push_back({a, b});
+    }
+  }
+  shapes_.emplace_back(key, std::move(p));
+  return shapes_.back().second;
+}
+
+void CentroidalNlp::probeSparsity() {
   const int nxa = f_.nx();
   nnzJac_ = 0;
   // The Hessian's entries (row ≥ col), each once. A pair of variables that are not both in several
@@ -172,12 +222,12 @@ void CentroidalNlp::probeSparsity() {
   };
   hessRow_.clear();
   hessCol_.clear();
-  LocalMatrix H;
   for (Node& nd : nodes_) {
-    StateVector xa;
-    ControlVector u;
-    localPoint(nd, z.data(), xa, u);
-    const int nu = nd.nu(), nloc = nxa + nd.nl();
+    const LocalPattern& p = localPattern(nd);
+    auto fits = [&](int local) {  // (a local column of the pattern is a variable of every node of its shape)
+      if (nd.localToGlobal[local] < 0) throw std::logic_error("CentroidalNlp: a node's sparsity does not fit its shape");
+      return local;
+    };
     nd.jacDynamics.clear();
     nd.jacFriction.clear();
     nd.jacKinematic.clear();
@@ -185,38 +235,18 @@ void CentroidalNlp::probeSparsity() {
     if (nd.dyn >= 0) {
       nd.identity = nnzJac_;  // the identity on x_{k+1}
       nnzJac_ += 12;
-      MatrixXX Fx(nxa, nxa);
-      MatrixXU Fu(nxa, nu);
-      f_.dynamicsDerivatives(nd.spec, xa, u, Fx, Fu);
-      for (int r = 0; r < 12; ++r) {
-        for (int c = 0; c < nloc; ++c) {
-          const double v = c < nxa ? Fx(r, c) : (Fu.block<1, 3>(r, 3 * ((c - nxa) / kRays)) * rays_.col((c - nxa) % kRays))(0);
-          if (v != 0.0 && nd.localToGlobal[c] >= 0) nd.jacDynamics.push_back({r, c, nnzJac_++});
-        }
-      }
-      for (int j = 0; j < nu / 3; ++j) {  // f_z = Σ w
+      for (const auto& [r, c] : p.dynamics) nd.jacDynamics.push_back({r, fits(c), nnzJac_++});
+      for (int j = 0; j < nd.nu() / 3; ++j) {  // f_z = Σ w
         for (int c = 0; c < kRays; ++c) nd.jacFriction.push_back({j, nxa + kRays * j + c, nnzJac_++});
       }
     }
     if (nd.kin >= 0) {
-      for (int i = 0, j = 0; i < kFeet; ++i) {
-        if (!nd.spec.contacts[i]) continue;
-        StateVector g = StateVector::Zero(nxa);
-        f_.kinematic(nd.spec, i, xa, 1.0, &g, nullptr);
-        for (int c = 0; c < nxa; ++c) {
-          if (g[c] != 0.0 && nd.localToGlobal[c] >= 0) nd.jacKinematic.push_back({j, c, nnzJac_++});
-        }
-        ++j;
-      }
+      for (const auto& [j, c] : p.kinematic) nd.jacKinematic.push_back({j, fits(c), nnzJac_++});
       if (nd.slacks > 0) nd.jacSlack = nnzJac_, nnzJac_ += nd.slacks;  // −s
     }
-    nodeHessian(nd, xa, u, 1.0, lam.data(), H);
-    for (int a = 0; a < nloc; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        const int ga = nd.localToGlobal[a], gb = nd.localToGlobal[b];
-        if (H(a, b) == 0.0 || ga < 0 || gb < 0) continue;
-        nd.hessian.push_back({a, b, slotOf(std::max(ga, gb), std::min(ga, gb))});
-      }
+    for (const auto& [a, b] : p.hessian) {
+      const int ga = nd.localToGlobal[fits(a)], gb = nd.localToGlobal[fits(b)];
+      nd.hessian.push_back({a, b, slotOf(std::max(ga, gb), std::min(ga, gb))});
     }
   }
   nnzHess_ = static_cast<int>(hessRow_.size());

@@ -3,6 +3,7 @@
 #include <coin/IpTNLP.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <vector>
 
 #include "ocp/ipopt_mpc.hpp"
@@ -108,6 +109,15 @@ class CentroidalNlp final : public Ipopt::TNLP {
     int identity = -1;                  // first Jacobian entry of the identity on x_{k+1}
     std::vector<int> localToGlobal;     // local [x_aug (nx), u (nu)] → variable (−1: fixed)
     std::vector<Entry> jacDynamics, jacFriction, jacKinematic, hessian;
+    void reset() {  // a default node, keeping the lists' storage
+      std::vector<int> l = std::move(localToGlobal);
+      std::vector<Entry> d = std::move(jacDynamics), f = std::move(jacFriction), k = std::move(jacKinematic),
+                         h = std::move(hessian);
+      *this = Node{};
+      localToGlobal = std::move(l), jacDynamics = std::move(d), jacFriction = std::move(f);
+      jacKinematic = std::move(k), hessian = std::move(h);
+      localToGlobal.clear(), jacDynamics.clear(), jacFriction.clear(), jacKinematic.clear(), hessian.clear();
+    }
     int nu() const { return terminal ? 0 : spec.nu(); }      // the formulation's control: 3 per stance foot
     int nl() const { return nu() / 3 * kRays; }             // the NLP's force variables: 4 ray weights per stance foot
   };
@@ -118,7 +128,18 @@ class CentroidalNlp final : public Ipopt::TNLP {
   using LocalMatrix = BoundedMatrix<kMaxState + kFeet * kRays, kMaxState + kFeet * kRays>;
   void nodeHessian(const Node& node, const StateVector& xa, const ControlVector& u, double sigma, const double* lam,
                    LocalMatrix& H) const;
+  /// The sparsity of this horizon: each node's entries from its shape's local pattern, then their
+  /// positions in the Jacobian's values and the Hessian's slots.
   void probeSparsity();
+  /// A node's local nonzeros depend only on its shape (which feet stand, which footholds are variables,
+  /// which of x, u, the rows and the slacks it has): read off the formulation at a random point with
+  /// random multipliers once per shape and kept for the NLP's life.
+  struct LocalPattern {
+    std::vector<std::pair<int, int>> dynamics, kinematic, hessian;  // (local row, local column)
+  };
+  std::uint32_t shapeOf(const Node& node) const;
+  const LocalPattern& localPattern(const Node& node);
+  std::vector<std::pair<std::uint32_t, LocalPattern>> shapes_;
   Eigen::Matrix<double, 3, kRays> rays_;  // G
 
   const CentroidalFormulation& f_;

@@ -32,6 +32,8 @@ struct IpoptMpc::Impl {
   MpcSolution seedPlan;  // seed(): the next update's starting point
   bool seeded = false;
   enum class Start { Cold, Warm, Seeded };
+  Start optionsStart = Start::Cold;  // the start and iteration budget the application's options are set for
+  int optionsBudget = -1;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<CentroidalNlp> nlp;
   Horizon horizon;
@@ -181,19 +183,9 @@ struct IpoptMpc::Impl {
   Ipopt::ApplicationReturnStatus solve(Start start) {
     const auto lock = solverLock(settings);
     const bool warm = start == Start::Warm;
-    setOption(*app->Options(), "warm_start_init_point", start == Start::Cold ? "no" : "yes");
-    if (warm) {
-      setOptions(*app->Options(), settings.warmOptions);
-    } else if (start == Start::Seeded) {
-      setOptions(*app->Options(), settings.warmOptions);
-      app->Options()->SetNumericValue("mu_init", settings.seedMuInit);  // (validated: in (0, 1])
-    } else {
-      const auto mu = settings.options.find("mu_init");
-      setOption(*app->Options(), "mu_init", mu == settings.options.end() ? "0.1" : mu->second);
-    }
+    const double deadline = warm ? settings.deadline : settings.coldDeadline;
     nlp->deadlineHit = false;
     nlp->iterations = 0;
-    const double deadline = warm ? settings.deadline : settings.coldDeadline;
     nlp->deadline = std::chrono::steady_clock::time_point::max();
     int iterationBudget = maxIter;
     if (deadline > 0.0 && clock == SolveClock::Wall) {
@@ -202,7 +194,21 @@ struct IpoptMpc::Impl {
     } else if (deadline > 0.0) {
       iterationBudget = std::min(maxIter, settings.timeModel.iterationsWithin(deadline));
     }
-    setOption(*app->Options(), "max_iter", std::to_string(iterationBudget));
+    // the options of this kind of start (set only when it differs from the previous solve's)
+    if (start != optionsStart || iterationBudget != optionsBudget) {
+      setOption(*app->Options(), "warm_start_init_point", start == Start::Cold ? "no" : "yes");
+      if (warm) {
+        setOptions(*app->Options(), settings.warmOptions);
+      } else if (start == Start::Seeded) {
+        setOptions(*app->Options(), settings.warmOptions);
+        app->Options()->SetNumericValue("mu_init", settings.seedMuInit);  // (validated: in (0, 1])
+      } else {
+        const auto mu = settings.options.find("mu_init");
+        setOption(*app->Options(), "mu_init", mu == settings.options.end() ? "0.1" : mu->second);
+      }
+      setOption(*app->Options(), "max_iter", std::to_string(iterationBudget));
+      optionsStart = start, optionsBudget = iterationBudget;
+    }
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
     // the iteration budget of the model clock ran out before Ipopt's own max_iter: a deadline
     if (status == Ipopt::Maximum_Iterations_Exceeded && iterationBudget < maxIter) nlp->deadlineHit = true;

@@ -50,6 +50,14 @@ TEST_P(IpoptVariants, IpoptsOwnSecondOrderDerivativeCheckerFindsNoError) {
   const std::string report = mpc.checkDerivatives(standingInput({0.3, 0.1, 0.2}, 0.2), gait);
   EXPECT_NE(report.find("Starting derivative checker for second derivatives"), std::string::npos) << report;
   EXPECT_NE(report.find("No errors detected by derivative checker."), std::string::npos) << report;
+  // The NLP reads a node's sparsity once per node shape (which feet stand, which footholds are
+  // variables) and keeps it: after a gait period of updates every node of a horizon takes a pattern first
+  // read at another node, at other values. The checker's finite differences cover the entries outside
+  // the pattern too, so a pattern missing one is an error here.
+  for (int k = 0; k < gait.nodesPerPeriod(); ++k, gait.roll()) (void)mpc.update(standingInput({0.3, 0.1, 0.2}, 0.2), gait);
+  for (int k = 0; k < 5; ++k) gait.roll();  // (another phase than the first check's)
+  const std::string cached = mpc.checkDerivatives(standingInput({0.3, 0.1, 0.2}, 0.2), gait);
+  EXPECT_NE(cached.find("No errors detected by derivative checker."), std::string::npos) << cached;
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, IpoptVariants,
