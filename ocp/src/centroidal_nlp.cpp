@@ -271,7 +271,10 @@ void CentroidalNlp::coldStart(const Horizon& h) {
       x[nd.u + j] = weight / nc / kRays;
       zL[nd.u + j] = 1e-3;
     }
-    for (int j = 0; j < nd.slacks; ++j) x[nd.slack + j] = 0.0, zL[nd.slack + j] = 1e-3;
+    // a slack's bound multiplier that of an inactive row, ρ − λ = ρ (with less, the first Newton step of a
+    // warm start raises it ~10⁷-fold and the fraction-to-the-boundary rule cuts that step's primal part
+    // to ~1e-7: one iteration lost per update)
+    for (int j = 0; j < nd.slacks; ++j) x[nd.slack + j] = 0.0, zL[nd.slack + j] = elasticWeight_;
   }
 }
 

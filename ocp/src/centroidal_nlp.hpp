@@ -59,7 +59,8 @@ class CentroidalNlp final : public Ipopt::TNLP {
   bool deadlineHit = false;
 
   /// The cold starting point: the reference states, m g / n_c on every stance foot, the heuristic
-  /// footholds, small bound multipliers on f_z, zero constraint multipliers.
+  /// footholds, small bound multipliers on the forces, zero slacks with an inactive row's bound
+  /// multiplier (ρ), zero constraint multipliers.
   void coldStart(const Horizon& horizon);
   /// The primal solution in `x` as a plan: states, footholds, contacts, forces and the reference.
   void readSolution(const Horizon& horizon, MpcSolution& s) const;
