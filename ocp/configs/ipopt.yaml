@@ -30,3 +30,11 @@ warm_options:            # added for warm-started solves
   warm_start_slack_bound_push: 1e-9
   warm_start_slack_bound_frac: 1e-9
   warm_start_mult_bound_push: 1e-9
+cold_options:            # added for cold starts: our starting point and duals too (an inactive elastic
+                         #   row's slack multiplier ρ, not Ipopt's 1), barrier options.mu_init (0.1 if unset)
+  warm_start_init_point: yes
+  warm_start_bound_push: 1e-3    # Ipopt's default warm-start pushes
+  warm_start_bound_frac: 1e-3
+  warm_start_slack_bound_push: 1e-3
+  warm_start_slack_bound_frac: 1e-3
+  warm_start_mult_bound_push: 1e-3

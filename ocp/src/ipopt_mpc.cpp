@@ -57,7 +57,7 @@ struct IpoptMpc::Impl {
     if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
     app->Options()->GetIntegerValue("max_iter", maxIter, "");  // (accepted by Ipopt above)
     setOptions(*app->Options(), settings.warmOptions);  // (checked)
-    setOption(*app->Options(), "warm_start_init_point", "no");
+    setOptions(*app->Options(), settings.coldOptions);  // (checked)
     nlp = new CentroidalNlp(formulation, settings);
     prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.w.resize(N + 1), prev.zW.resize(N + 1), prev.r.resize(N + 1);
     prev.lamFz.resize(N + 1), prev.lamKin.resize(N + 1), prev.slack.resize(N + 1), prev.zSlack.resize(N + 1);
@@ -80,12 +80,12 @@ struct IpoptMpc::Impl {
   Start startingPoint() {
     CentroidalNlp& p = *nlp;
     p.coldStart(horizon);
+    p.initialiseDuals = true;  // (a cold start's too: coldStart's, see IpoptSettings::coldOptions)
     if (std::exchange(seeded, false)) {
       startFromSeed();
       return Start::Seeded;
     }
-    p.initialiseDuals = settings.warmStart && prev.valid;
-    if (!p.initialiseDuals) return Start::Cold;
+    if (!settings.warmStart || !prev.valid) return Start::Cold;
     // the previous plan on the branch of x0's yaw (a heading that crossed ±π since then)
     const double yawOffset = yawUnwrapOffset(horizon.xref[0][5], prev.x[1][5]);
     for (int k = 0; k <= N; ++k) {
@@ -129,7 +129,6 @@ struct IpoptMpc::Impl {
   // kSeedWeight of f_z / 4 each: interior), central bound multipliers μ / w, zero constraint multipliers.
   void startFromSeed() {
     CentroidalNlp& p = *nlp;
-    p.initialiseDuals = true;
     const double mu = f.config().mu, barrier = settings.seedMuInit;
     for (int k = 1; k <= N; ++k) std::copy(seedPlan.states[k].data(), seedPlan.states[k].data() + 12, p.x.begin() + p.varX(k));
     for (int k = 0; k <= N; ++k) {
@@ -196,13 +195,13 @@ struct IpoptMpc::Impl {
     }
     // the options of this kind of start (set only when it differs from the previous solve's)
     if (start != optionsStart || iterationBudget != optionsBudget) {
-      setOption(*app->Options(), "warm_start_init_point", start == Start::Cold ? "no" : "yes");
       if (warm) {
         setOptions(*app->Options(), settings.warmOptions);
       } else if (start == Start::Seeded) {
         setOptions(*app->Options(), settings.warmOptions);
         app->Options()->SetNumericValue("mu_init", settings.seedMuInit);  // (validated: in (0, 1])
       } else {
+        setOptions(*app->Options(), settings.coldOptions);
         const auto mu = settings.options.find("mu_init");
         setOption(*app->Options(), "mu_init", mu == settings.options.end() ? "0.1" : mu->second);
       }

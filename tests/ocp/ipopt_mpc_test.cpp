@@ -339,9 +339,9 @@ TEST(IpoptMpc, ElasticModeEqualsTheHardPlanWhereThatIsFeasible) {
   for (auto [variant, vy] : {std::pair{Variant::Nonlinear, 1.0}, std::pair{Variant::Footsteps, 2.0}}) {
     const CentroidalFormulation f(OcpConfig{}, soloConstants(), variant);
     IpoptSettings hard = precise(), elastic = precise();
-    // both to the optimum: tol 1e-13 on the unscaled problem (at Ipopt's tol 1e-10 on its gradient-scaled
+    // both to the optimum: tol 1e-14 on the unscaled problem (at Ipopt's tol 1e-10 on its gradient-scaled
     // problem the two stop 1e-8 apart in cost and 1e-4 apart in the flat force directions)
-    for (IpoptSettings* s : {&hard, &elastic}) s->options["tol"] = "1e-13", s->options["nlp_scaling_method"] = "none";
+    for (IpoptSettings* s : {&hard, &elastic}) s->options["tol"] = "1e-14", s->options["nlp_scaling_method"] = "none";
     hard.constraints = "hard";
     // (no bound relaxation: Ipopt's 1e-8 relaxation of s ≥ 0 and of the rows would differ between the two)
     hard.options["bound_relax_factor"] = elastic.options["bound_relax_factor"] = "0";

@@ -57,6 +57,14 @@ struct IpoptSettings {
       {"warm_start_bound_push", "1e-9"}, {"warm_start_bound_frac", "1e-9"},
       {"warm_start_slack_bound_push", "1e-9"}, {"warm_start_slack_bound_frac", "1e-9"},
       {"warm_start_mult_bound_push", "1e-9"}};
+  /// Applied on top of `options` for cold starts: they too start from our point with our duals (an
+  /// inactive elastic row's slack multiplier ρ, where Ipopt's own initialisation would put 1), at the
+  /// barrier `options.mu_init` (0.1 if unset) with Ipopt's default warm-start pushes.
+  std::map<std::string, std::string> coldOptions = {
+      {"warm_start_init_point", "yes"},
+      {"warm_start_bound_push", "1e-3"}, {"warm_start_bound_frac", "1e-3"},
+      {"warm_start_slack_bound_push", "1e-3"}, {"warm_start_slack_bound_frac", "1e-3"},
+      {"warm_start_mult_bound_push", "1e-3"}};
 
   template <class V>
   void fields(V& v) {
@@ -70,6 +78,7 @@ struct IpoptSettings {
     v("feasible_at_deadline", feasibleAtDeadline);
     v("options", options);
     v("warm_options", warmOptions);
+    v("cold_options", coldOptions);
   }
   void validate() const {
     robot::config::require(deadline >= 0.0 && deadline <= 3600.0, "deadline", deadline, "in [0, 3600] s");
