@@ -103,7 +103,7 @@ struct IpoptSettings {
 /// f_min ≤ f_z ≤ f_max (variable bounds), and ‖sh − r‖² ≤ d_lim² for stance feet at nodes 1..N (elastic:
 /// ≤ d_lim² + s, s ≥ 0, ρ s in the objective); the
 /// objective keeps ℓ_x, ℓ_f and ℓ_r. Exact Jacobian and Hessian of the Lagrangian from the formulation,
-/// sparsity probed from it once per contact sequence.
+/// sparsity probed from it once per node shape.
 ///
 /// The clock decides what the deadlines mean: SolveClock::Model (simulation, tests, benchmarks) turns
 /// them into iteration budgets, so that a solve's outcome never depends on the machine's load;
