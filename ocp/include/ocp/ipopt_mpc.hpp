@@ -59,7 +59,9 @@ struct IpoptSettings {
       {"warm_start_mult_bound_push", "1e-9"}};
   /// Applied on top of `options` for cold starts: they too start from our point with our duals (an
   /// inactive elastic row's slack multiplier ρ, where Ipopt's own initialisation would put 1), at the
-  /// barrier `options.mu_init` (0.1 if unset) with Ipopt's default warm-start pushes.
+  /// barrier `options.mu_init` (0.1 if unset) with Ipopt's default warm-start pushes. (The application
+  /// keeps its options between solves: a key set here and not in `warmOptions` stays set for the warm
+  /// starts that follow, and the reverse.)
   std::map<std::string, std::string> coldOptions = {
       {"warm_start_init_point", "yes"},
       {"warm_start_bound_push", "1e-3"}, {"warm_start_bound_frac", "1e-3"},
