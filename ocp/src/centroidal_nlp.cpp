@@ -387,15 +387,8 @@ bool CentroidalNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Numb
 bool CentroidalNlp::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x0, bool init_z, Ipopt::Number* z_L,
                                        Ipopt::Number* z_U, Ipopt::Index, bool init_lambda, Ipopt::Number* lambda0) {
   if (init_x) std::copy(x.begin(), x.end(), x0);
-  if (init_z) {
-    if (!initialiseDuals) return false;
-    std::copy(zL.begin(), zL.end(), z_L);
-    std::copy(zU.begin(), zU.end(), z_U);
-  }
-  if (init_lambda) {
-    if (!initialiseDuals) return false;
-    std::copy(lambda.begin(), lambda.end(), lambda0);
-  }
+  if (init_z) std::copy(zL.begin(), zL.end(), z_L), std::copy(zU.begin(), zU.end(), z_U);
+  if (init_lambda) std::copy(lambda.begin(), lambda.end(), lambda0);
   return true;
 }
 

@@ -47,8 +47,9 @@ class CentroidalNlp final : public Ipopt::TNLP {
   int numConstraints() const { return m_; }
 
   // ---- the starting point (set before a solve) and the solution (after it) ----
-  std::vector<double> x, zL, zU, lambda;  ///< starting point in, solution out
-  bool initialiseDuals = false;           ///< pass zL, zU, lambda as the starting duals (warm start)
+  /// Starting point in (primal and duals: Ipopt takes the duals when warm_start_init_point is set, for
+  /// every start of the MPC and the offline plan), solution out.
+  std::vector<double> x, zL, zU, lambda;
   double objective = 0.0;
   Ipopt::SolverReturn solverStatus = Ipopt::UNASSIGNED;
   int iterations = 0;

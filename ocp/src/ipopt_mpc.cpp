@@ -79,8 +79,7 @@ struct IpoptMpc::Impl {
   // later (node k ← k + 1) by its primal and dual values: the shifted warm start.
   Start startingPoint() {
     CentroidalNlp& p = *nlp;
-    p.coldStart(horizon);
-    p.initialiseDuals = true;  // (a cold start's too: coldStart's, see IpoptSettings::coldOptions)
+    p.coldStart(horizon);  // (its duals too: a cold start passes them, see IpoptSettings::coldOptions)
     if (std::exchange(seeded, false)) {
       startFromSeed();
       return Start::Seeded;

@@ -5,10 +5,10 @@
 // update still ran 1.17–1.26× slower (measured, README). Both are exported functions that
 // libipopt calls through its PLT, so these definitions, linked into every binary that links ocp
 // (ocp/CMakeLists.txt), replace Ipopt's, and make no system call: CpuTime() reads the monotonic clock
-// (vDSO), SysTime() is 0. Ipopt's "CPU" times (print_timing_statistics, its summary) are therefore
-// elapsed times: a solve's CPU time while its thread runs unpreempted, more when it is not; its
+// (steady_clock: CLOCK_MONOTONIC, through the vDSO), SysTime() is 0. Ipopt's "CPU" times
+// (print_timing_statistics, its summary) are therefore elapsed times: a solve's CPU time while its thread runs unpreempted, more when it is not; its
 // max_cpu_time limits elapsed time.
-#include <ctime>
+#include <chrono>
 
 #include "ocp/ipopt_mpc.hpp"
 
@@ -20,9 +20,7 @@ namespace Ipopt {
 
 double CpuTime() {
   ++readings;
-  timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 double SysTime() {

@@ -43,7 +43,6 @@ OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProf
     setOptions(*app->Options(), settings.options);
     if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
     setOptions(*app->Options(), settings.coldOptions);  // our starting point and duals, as the MPC's cold starts
-    nlp->initialiseDuals = true;
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
     plan.ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
     plan.status = statusName(status, nlp->deadlineHit);

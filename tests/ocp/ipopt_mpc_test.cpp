@@ -1,7 +1,7 @@
 #include "ocp/ipopt_mpc.hpp"
 
 #include <gtest/gtest.h>
-#include <ctime>
+#include <chrono>
 
 #include <map>
 #include <thread>
@@ -503,11 +503,7 @@ TEST(IpoptMpc, AnOptionIpoptRejectsIsNamed) {
 // Ipopt 3.11 reads two CPU clocks (a getrusage each) at every timed task's start and end; ours read the
 // monotonic clock (no system call) and give 0 for the system time. Counted and compared, not timed.
 TEST(IpoptMpc, IpoptsTaskTimersReadTheMonotonicClock) {
-  auto monotonic = [] {
-    timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-  };
+  auto monotonic = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
   const long r0 = ipoptTimerReadingsOnThisThread();
   const double before = monotonic(), cpu = Ipopt::CpuTime(), after = monotonic();
   EXPECT_GE(cpu, before);  // the monotonic clock, between two readings of it
