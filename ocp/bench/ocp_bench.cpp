@@ -323,10 +323,9 @@ const KktMatrix& footstepKkt() {
 
 void BM_KktFactorSolve(benchmark::State& st) {
   const KktMatrix& kkt = footstepKkt();
-  std::vector<double> rhs(kkt.n);
-  auto fill = [&] {
-    for (int i = 0; i < kkt.n; ++i) rhs[i] = std::sin(1.0 + i);
-  };
+  std::vector<double> b(kkt.n), rhs(kkt.n);
+  for (int i = 0; i < kkt.n; ++i) b[i] = std::sin(1.0 + i);
+  auto fill = [&] { std::copy(b.begin(), b.end(), rhs.begin()); };  // (the right-hand side computed once)
   if (st.range(0) != 1) {
     const double u = st.range(0) == 0 ? 1e-8 : 1e-2;  // Ipopt's ma27_pivtol, or MUMPS's usual threshold
     SparseLdlt ldlt;
@@ -347,8 +346,7 @@ void BM_KktFactorSolve(benchmark::State& st) {
       amax = std::max(amax, std::abs(kkt.values[t]));
     }
     for (int i = 0; i < kkt.n; ++i) {
-      const double b = std::sin(1.0 + i);
-      res = std::max(res, std::abs(ax[i] - b)), xmax = std::max(xmax, std::abs(rhs[i])), bmax = std::max(bmax, std::abs(b));
+      res = std::max(res, std::abs(ax[i] - b[i])), xmax = std::max(xmax, std::abs(rhs[i])), bmax = std::max(bmax, std::abs(b[i]));
     }
     st.counters["log10_residual"] = std::log10(res / (amax * xmax + bmax));  // (beyond the counters' SI prefixes)
     st.counters["delayed"] = ldlt.delayedPivots();

@@ -44,10 +44,28 @@ std::uint64_t patternHash(int n, long nz, const int* irn, const int* jcn) {
 
 namespace {
 
-// A small LRU cache per thread (the MPC repeats a handful of patterns).
+template <class V>
+long bytesOfVector(const V& v) {
+  return static_cast<long>(v.capacity() * sizeof(typename V::value_type));
+}
+long bytesOf(const Pattern& p) {
+  return sizeof(p) + bytesOfVector(p.entryRow) + bytesOfVector(p.entryCol) + bytesOfVector(p.ap) + bytesOfVector(p.ai) +
+         bytesOfVector(p.aiEntry) + bytesOfVector(p.byDegree);
+}
+long bytesOf(const Symbolic& s) {
+  long b = sizeof(s);
+  for (const auto* v : {&s.partner, &s.colStart, &s.cols, &s.rowStart, &s.rows, &s.parent, &s.children, &s.entryStart,
+                        &s.relative, &s.runStart, &s.runs}) {
+    b += bytesOfVector(*v);
+  }
+  return b + bytesOfVector(s.entry) + bytesOfVector(s.entryOffset);
+}
+
+// A small LRU cache per thread (the MPC repeats a handful of patterns), bounded in bytes.
 template <class T>
 class ThreadCache {
  public:
+  explicit ThreadCache(long budget) : budget_(budget) {}
   template <class Match>
   std::shared_ptr<const T> find(Match match) {
     for (Entry& e : entries_) {
@@ -56,25 +74,35 @@ class ThreadCache {
     return nullptr;
   }
   void insert(std::shared_ptr<const T> v) {
-    if (entries_.size() < 32) {
-      entries_.push_back({std::move(v), ++clock_});
-    } else {
-      *std::min_element(entries_.begin(), entries_.end(),
-                        [](const Entry& x, const Entry& y) { return x.lastUse < y.lastUse; }) = Entry{std::move(v), ++clock_};
+    const long b = bytesOf(*v);
+    while (!entries_.empty() && (entries_.size() >= kMaxEntries || bytes_ + b > budget_)) {
+      const auto lru = std::min_element(entries_.begin(), entries_.end(),
+                                        [](const Entry& x, const Entry& y) { return x.lastUse < y.lastUse; });
+      bytes_ -= lru->bytes;
+      entries_.erase(lru);
     }
+    entries_.push_back({std::move(v), ++clock_, b});
+    bytes_ += b;
   }
 
  private:
+  static constexpr std::size_t kMaxEntries = 256;  // (a lookup scans them all)
   struct Entry {
     std::shared_ptr<const T> value;
-    long lastUse;
+    long lastUse, bytes;
   };
   std::vector<Entry> entries_;
-  long clock_ = 0;
+  long clock_ = 0, bytes_ = 0;
+  const long budget_;
 };
 
-thread_local ThreadCache<Pattern> patterns;
-thread_local ThreadCache<Symbolic> analyses;
+// The footstep MPC's KKT matrices take 12 patterns over a gait cycle, each analysed for 3–4 pairings (its
+// plain order and those of cold starts' iterates: 45 analyses of 150 kB in the first cycle of cold
+// updates). With room for 32 analyses the least recently used was always the next one needed and AMD
+// ran again on most cold updates (10 % of their time); 32 MB hold about 210 of them, or 9 of a 500-node
+// offline plan's (3.3 MB each, its patterns 4.5 MB).
+thread_local ThreadCache<Pattern> patterns(32L << 20);
+thread_local ThreadCache<Symbolic> analyses(32L << 20);
 thread_local long analysisCount = 0;
 thread_local long factorisationCount = 0;
 

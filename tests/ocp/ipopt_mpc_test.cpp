@@ -1,4 +1,5 @@
 #include "ocp/ipopt_mpc.hpp"
+#include "ocp/sparse_ldlt.hpp"
 
 #include <gtest/gtest.h>
 #include <chrono>
@@ -145,6 +146,31 @@ TEST(IpoptMpc, WarmStartsNeedFewerIterations) {
     std::printf("%s, 50 receding-horizon updates: %d iterations warm-started, %d cold\n", variantName(v).c_str(), w, c);
     EXPECT_LT(w, c * 2 / 3);
   }
+}
+
+// Cold starts revisit the KKT patterns of a gait cycle with several pairings of weak diagonals each; the
+// linear solver's per-thread cache holds them all, so after the first cycles no update runs AMD again
+// (with room for 32 analyses the cache thrashed: the least recently used was always the next needed).
+TEST(IpoptMpc, ColdStartsFindTheirGaitCyclesAnalysesCached) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  IpoptSettings s;
+  s.deadline = 0.0;
+  s.warmStart = false;
+  IpoptMpc mpc(f, s);
+  constexpr int kCycle = 24;  // updates per gait period (GaitSchedule's trot of 24 nodes)
+  std::vector<long> analyses;
+  testing_support::runOnCentroidalPlant(
+      mpc, f, soloConstants(), soloComHeight(), 6 * kCycle, [](int k) { return Twist2d{std::min(0.5, 0.02 * k), 0.0, 0.0}; },
+      [&](const testing_support::LoopStep& step) {
+        EXPECT_TRUE(step.solution.ok) << "update " << step.k << ": " << step.solution.status;
+        if (step.k % kCycle == 0) analyses.push_back(SparseLdlt::analysesOnThisThread());
+        return true;
+      });
+  analyses.push_back(SparseLdlt::analysesOnThisThread());
+  std::printf("analyses per gait cycle of cold updates:");
+  for (size_t c = 1; c < analyses.size(); ++c) std::printf(" %ld", analyses[c] - analyses[c - 1]);
+  std::printf("\n");
+  EXPECT_EQ(analyses.back() - analyses[analyses.size() - 3], 0) << "the last two cycles re-analysed";
 }
 
 // A start from the DDP plan of the same update (IpoptMpc::seed, the controller's ipopt_start: ddp):

@@ -202,6 +202,32 @@ TEST(SparseLdlt, RefactorisationWithNewValuesAndRepeatedAnalysis) {
   EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), analyses);  // the same pattern and pairing: no new analysis
 }
 
+
+// The per-thread caches hold at most 256 analyses (and 32 MB): after 300 new patterns the first is
+// analysed again, the last is still cached, and a factorisation whose analysis was evicted meanwhile
+// is re-analysed and still exact.
+TEST(SparseLdlt, TheCachesEvictTheLeastRecentlyUsedAnalysis) {
+  std::vector<Triplets> all{kkt(70, 40, 0.0, 21)};
+  for (int s = 1; s < 300; ++s) all.push_back(kkt(6 + s % 7, 3 + s / 7, 0.0, 1000 + s));  // (analysed only)
+  ocp::SparseLdlt first;
+  first.analyse(all[0].n, all[0].rows, all[0].cols);
+  ASSERT_TRUE(first.factorize(all[0].values));
+  for (const Triplets& t : all) {
+    ocp::SparseLdlt ldlt;
+    ldlt.analyse(t.n, t.rows, t.cols);
+  }
+  long before = ocp::SparseLdlt::analysesOnThisThread();
+  ocp::SparseLdlt last;
+  last.analyse(all.back().n, all.back().rows, all.back().cols);
+  EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), before) << "the last pattern's analysis was evicted";
+  ASSERT_TRUE(first.factorize(all[0].values));  // its analyses evicted: analysed again
+  EXPECT_GT(ocp::SparseLdlt::analysesOnThisThread(), before);
+  EXPECT_EQ(first.negativeEigenvalues(), eigenInertia(all[0].dense()).negative);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(all[0].n, -1.0, 2.0);
+  Eigen::VectorXd x = b;
+  first.solve(x.data());
+  EXPECT_LT((all[0].dense() * x - b).norm(), 1e-10 * b.norm());
+}
 TEST(SparseLdlt, AKeptAnalysisServesDriftingValuesUntilItsPairingFails) {
   // The multiplier rows (zero diagonals) are paired with a neighbour. Values that drift change which
   // neighbour is largest (a fresh object pairs them anew: new analyses), not that the kept pairs hold:
