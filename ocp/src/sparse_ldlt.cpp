@@ -24,7 +24,6 @@ constexpr int kMagic = 0x4c444c54;  // "LDLT": marks a factor written by us
 constexpr int kHeader = 4;          // magic, n, nodes, zero pivots; then one offset per node
 constexpr int kNodeHeader = 4;      // f, k, offset (low, high 31 bits); then f indices, k pivot codes
 constexpr double kZero = 1e-14;            // a pivot below kZero × its row's largest entry of A is zero
-constexpr long kProductThreshold = 30000;  // m² k above which Eigen's product beats plain loops
 // A kept pairing's pair (i, j) with a weak diagonal i still holds while |a_ij| ≥ kPairKept max_k |a_ik|:
 // its 2×2 pivot [a_ii a_ij; a_ij a_jj] is then far from singular (the front's threshold test decides).
 constexpr double kPairKept = 1e-3;
@@ -507,6 +506,56 @@ void symmetricSwap(double* F, int f, int a, int b, int* index) {
   std::swap(index[a], index[b]);
 }
 
+// C −= A Bᵀ on C's lower triangle (and, within the 4×4 blocks on its diagonal, a few entries above it,
+// which no one reads): C m×m (leading dimension ldc), A and B m×k (A's leading dimension lda, B's m).
+// Tiles of 4 rows × 4 columns of C accumulate in registers over k, so each loaded pair of A's entries
+// serves four columns; the sums run over q in order, the same arithmetic on any x86-64 (SSE2).
+void lowerUpdate(double* C, int ldc, const double* A, int lda, const double* B, int ldb, int m, int k) {
+  typedef double V2 __attribute__((vector_size(16)));
+  auto load = [](const double* p) {
+    V2 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  auto store = [](double* p, V2 v) { std::memcpy(p, &v, sizeof v); };
+  int c0 = 0;
+  for (; c0 + 4 <= m; c0 += 4) {
+    int i = c0;
+    for (; i + 4 <= m; i += 4) {
+      V2 acc[4][2] = {};
+      for (int q = 0; q < k; ++q) {
+        const double* a = A + static_cast<long>(q) * lda + i;
+        const V2 a0 = load(a), a1 = load(a + 2);
+        const double* b = B + static_cast<long>(q) * ldb + c0;
+        for (int j = 0; j < 4; ++j) {
+          const V2 bj = {b[j], b[j]};
+          acc[j][0] += a0 * bj, acc[j][1] += a1 * bj;
+        }
+      }
+      for (int j = 0; j < 4; ++j) {
+        double* c = C + static_cast<long>(c0 + j) * ldc + i;
+        store(c, load(c) - acc[j][0]), store(c + 2, load(c + 2) - acc[j][1]);
+      }
+    }
+    for (; i < m; ++i) {  // the last rows below the tiles
+      double acc[4] = {};
+      for (int q = 0; q < k; ++q) {
+        const double ai = A[static_cast<long>(q) * lda + i];
+        const double* b = B + static_cast<long>(q) * ldb + c0;
+        for (int j = 0; j < 4; ++j) acc[j] += ai * b[j];
+      }
+      for (int j = 0; j < 4; ++j) C[static_cast<long>(c0 + j) * ldc + i] -= acc[j];
+    }
+  }
+  for (int c = c0; c < m; ++c) {  // the last columns
+    for (int i = c; i < m; ++i) {
+      double acc = 0.0;
+      for (int q = 0; q < k; ++q) acc += A[static_cast<long>(q) * lda + i] * B[static_cast<long>(q) * ldb + c];
+      C[static_cast<long>(c) * ldc + i] -= acc;
+    }
+  }
+}
+
 struct FrontResult {
   int eliminated = 0, negative = 0, zero = 0;
 };
@@ -655,28 +704,7 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
         q += 1;
       }
     }
-    if (static_cast<long>(m) * m * k > kProductThreshold) {
-      Block cb(F + static_cast<long>(nfs) * f + nfs, m, m, Eigen::OuterStride<>(f));
-      cb.triangularView<Eigen::Lower>() -= l21 * wd.transpose();
-    } else {  // small: plain loops beat the product's packing
-      for (int c = 0; c < m; ++c) {
-        double* col = F + static_cast<long>(nfs + c) * f + nfs;
-        int q = 0;
-        for (; q + 4 <= k; q += 4) {  // four columns of L per pass over col
-          const double x0 = wd(c, q), x1 = wd(c, q + 1), x2 = wd(c, q + 2), x3 = wd(c, q + 3);
-          const double* l0 = F + static_cast<long>(q) * f + nfs;
-          const double* l1 = l0 + f;
-          const double* l2 = l1 + f;
-          const double* l3 = l2 + f;
-          for (int i = c; i < m; ++i) col[i] -= (l0[i] * x0 + l1[i] * x1) + (l2[i] * x2 + l3[i] * x3);
-        }
-        for (; q < k; ++q) {
-          const double x = wd(c, q);
-          const double* l = F + static_cast<long>(q) * f + nfs;
-          for (int i = c; i < m; ++i) col[i] -= l[i] * x;
-        }
-      }
-    }
+    lowerUpdate(F + static_cast<long>(nfs) * f + nfs, f, F + nfs, f, work, m, m, k);
   }
   return res;
 }
