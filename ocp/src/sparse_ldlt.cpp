@@ -556,6 +556,22 @@ void lowerUpdate(double* C, int ldc, const double* A, int lda, const double* B, 
   }
 }
 
+// max_i |x_i| over n entries (0 for none), two lanes at a time.
+double absMax(const double* x, int n) {
+  typedef double V2 __attribute__((vector_size(16)));
+  V2 g = {0.0, 0.0};
+  int i = 0;
+  for (; i + 2 <= n; i += 2) {
+    V2 v;
+    std::memcpy(&v, x + i, sizeof v);
+    v = v < 0.0 ? -v : v;
+    g = v > g ? v : g;
+  }
+  double r = std::max(g[0], g[1]);
+  for (; i < n; ++i) r = std::max(r, std::abs(x[i]));
+  return r;
+}
+
 struct FrontResult {
   int eliminated = 0, negative = 0, zero = 0;
 };
@@ -578,13 +594,14 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
       g = std::max(g, v);
       if (partner && v > gfs) gfs = v, *partner = i;
     }
-    for (int i = j + 1; i < f; ++i) {
+    const int tail = std::max(j + 1, skip < nfs ? nfs : skip + 1);  // rows past the fully summed and `skip`
+    for (int i = j + 1; i < tail; ++i) {
       if (i == skip) continue;
       const double v = std::abs(at(i, j));
       g = std::max(g, v);
       if (partner && i < nfs && v > gfs) gfs = v, *partner = i;
     }
-    return g;
+    return std::max(g, absMax(&at(0, j) + tail, f - tail));
   };
   auto eliminate1 = [&](int q) {
     const double d = at(q, q), inv = 1.0 / d;
