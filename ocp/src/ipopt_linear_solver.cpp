@@ -40,15 +40,19 @@ void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint*
   std::fill(info, info + 20, 0);
   try {
     const auto p = ldlt::patternOf(*n, *nz, irn, icn, 1);
-    const auto s = ldlt::plainAnalysis(p);  // (the values pair weak diagonals later: a similar size)
     ikeep[0] = kKeepMagic;
     ikeep[1] = static_cast<int>(p->serial & 0x7fffffff);
     ikeep[2] = static_cast<int>(p->serial >> 31);
     if (*n >= 2) ikeep[3] = ikeep[4] = 0;  // the analysis the solve's factorisations keep (none yet)
-    *nsteps = s->nodes;
-    info[4] = static_cast<int>(std::min<long>(*nz + s->reals, 0x7fffffff));
-    info[5] = static_cast<int>(std::min<long>(kPrefix + s->ints, 0x7fffffff));
-    *ops = static_cast<double>(s->reals);
+    // The size: that of the pattern's analysis used last on this thread, else an estimate. The analysis
+    // itself waits for the values, which pair the weak diagonals (the first factorisation asks for more
+    // room if the factor needs it: IFLAG −3 / −4).
+    const auto s = ldlt::latestAnalysis(p);
+    const long reals = s ? s->reals : 4 * *nz, ints = s ? s->ints : 8L * *n + reals;
+    *nsteps = s ? s->nodes : 1;
+    info[4] = static_cast<int>(std::min<long>(*nz + reals, 0x7fffffff));
+    info[5] = static_cast<int>(std::min<long>(kPrefix + ints, 0x7fffffff));
+    *ops = static_cast<double>(reals);
   } catch (...) {
     info[0] = 1;  // Ipopt: "index of a matrix is out of range"
   }

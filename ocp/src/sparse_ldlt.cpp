@@ -72,6 +72,14 @@ class ThreadCache {
     }
     return nullptr;
   }
+  template <class Match>
+  std::shared_ptr<const T> findLatest(Match match) {  // of the matches, the one used last
+    Entry* latest = nullptr;
+    for (Entry& e : entries_) {
+      if (match(*e.value) && (!latest || e.lastUse > latest->lastUse)) latest = &e;
+    }
+    return latest ? latest->value : nullptr;
+  }
   void insert(std::shared_ptr<const T> v) {
     const long b = bytesOf(*v);
     while (!entries_.empty() && (entries_.size() >= kMaxEntries || bytes_ + b > budget_)) {
@@ -477,6 +485,10 @@ std::shared_ptr<const Symbolic> plainAnalysis(const std::shared_ptr<const Patter
   return analysisFor(p, std::vector<int>(p->n, -1));
 }
 
+std::shared_ptr<const Symbolic> latestAnalysis(const std::shared_ptr<const Pattern>& p) {
+  return analyses.findLatest([&](const Symbolic& s) { return s.pattern == p; });
+}
+
 namespace {
 
 /// The per-thread working memory of a factorisation: grows to the largest problem, never shrinks.
@@ -799,6 +811,10 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   if (last) *last = symbolic->serial;
   const Symbolic& s = *symbolic;
   res.fronts = s.nodes;
+  if (s.reals > lreals || s.ints > lints) {  // too small even without delayed pivots: ask at once
+    res.reals = s.reals, res.ints = s.ints;
+    return res;
+  }
   for (int i = 0; i < n; ++i) w.scale[i] = std::max(w.scale[i], 1e-290);
   w.stack.clear();
   long stackValues = 0, stackIndices = 0;

@@ -50,6 +50,8 @@ std::shared_ptr<const Pattern> cachedPattern(long serial);
 
 /// The analysis without pairing (every diagonal taken as nonzero): the factor's size before values.
 std::shared_ptr<const Symbolic> plainAnalysis(const std::shared_ptr<const Pattern>& p);
+/// The analysis of this pattern (any pairing) this thread used last, or null if none is cached.
+std::shared_ptr<const Symbolic> latestAnalysis(const std::shared_ptr<const Pattern>& p);
 
 struct Result {
   int negative = 0;   // negative eigenvalues (the inertia of D)

@@ -466,10 +466,17 @@ TEST_P(IpoptVariants, OurLinearSolverGivesMumpsesIteratesAndPlans) {
   }
   EXPECT_NEAR(itOurs, itMumps, 0.1 * itMumps);
   EXPECT_LT(worst, 1e-8);
-  // Ipopt's arrays sized exactly to our analysis's estimate: where the factor outgrows them we ask for
-  // more (IFLAG −3 / −4) and Ipopt factorises again: the same plans
-  const HorizonRun tight = recedingHorizon(f, "ldlt", 12, 0.3, {{"ma27_la_init_factor", "1"}, {"ma27_liw_init_factor", "1"}});
-  for (size_t k = 0; k < ours.plans.size(); ++k) EXPECT_EQ(planDifference(tight.plans[k], ours.plans[k]), 0.0) << k;
+  // Ipopt's arrays sized exactly to our estimate: where the factor outgrows them we ask for more (IFLAG
+  // −3 / −4) and Ipopt factorises again: the same plans. On a new thread the estimate is the one made
+  // before any analysis (none cached there), on this one the size of the pattern's last analysis.
+  const std::map<std::string, std::string> exact{{"ma27_la_init_factor", "1"}, {"ma27_liw_init_factor", "1"}};
+  HorizonRun fresh;
+  std::thread([&] { fresh = recedingHorizon(f, "ldlt", 12, 0.3, exact); }).join();
+  const HorizonRun tight = recedingHorizon(f, "ldlt", 12, 0.3, exact);
+  for (size_t k = 0; k < ours.plans.size(); ++k) {
+    EXPECT_EQ(planDifference(tight.plans[k], ours.plans[k]), 0.0) << k;
+    EXPECT_EQ(planDifference(fresh.plans[k], ours.plans[k]), 0.0) << k;
+  }
   std::printf("%s: %d iterations with ldlt, %d with MUMPS; plans differ by %.1e at most\n", variantName(GetParam()).c_str(),
               itOurs, itMumps, worst);
 }
