@@ -20,6 +20,8 @@ options:
   mumps_mem_percent: 10          # (with mumps)
   mumps_pivot_order: 0           # (with mumps) AMD: a cheaper analysis than the automatic choice
   fast_step_computation: yes     # no residual check and refinement of each KKT solve: same iterates here
+  ma27_la_init_factor: 1.5       # (with ldlt) Ipopt's arrays over our estimate of the factor: 50 % for
+  ma27_liw_init_factor: 1.5      #   delayed pivots (MA27's default 5 leaves room for its compressions)
   print_level: 0
   sb: yes
 warm_options:            # added for warm-started solves

@@ -401,7 +401,7 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   s->entry.resize(nz);
   {
     std::vector<int> next(s->entryStart.begin(), s->entryStart.end() - 1);
-    for (long t = 0; t < nz; ++t) s->entry[next[entryNode[t]]++] = t;
+    for (long t = 0; t < nz; ++t) s->entry[next[entryNode[t]]++] = static_cast<int>(t);
   }
   {  // the layout without delays (see Symbolic)
     std::vector<int> position(n, -1), childStart(nodes + 1, 0), child(nodes);
@@ -418,9 +418,12 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
       int f = 0;
       for (int q = s->colStart[v]; q < s->colStart[v + 1]; ++q) position[s->cols[q]] = f++;
       for (int q = s->rowStart[v]; q < s->rowStart[v + 1]; ++q) position[s->rows[q]] = f++;
+      if (f > 46340) {  // (f² positions in an int; such a front alone would take 17 GB)
+        throw std::length_error("sparse LDLT: a front of " + std::to_string(f) + " rows, more than 46 340");
+      }
       for (int e = s->entryStart[v]; e < s->entryStart[v + 1]; ++e) {
         const int a = position[P.entryRow[s->entry[e]]], b = position[P.entryCol[s->entry[e]]];
-        s->entryOffset[e] = std::max(a, b) + static_cast<long>(std::min(a, b)) * f;
+        s->entryOffset[e] = std::max(a, b) + std::min(a, b) * f;
       }
       for (int c = childStart[v]; c < childStart[v + 1]; ++c) {
         const int u = child[c];

@@ -31,11 +31,11 @@ struct Symbolic {
   std::vector<int> parent;           // node index, -1 at a root
   std::vector<int> children;         // per node: the number of children
   std::vector<int> entryStart;       // per node: its entries of A, as triplet indices
-  std::vector<long> entry;
+  std::vector<int> entry;
   // The fronts' layout without delayed pivots (a node's columns, then its rows), used by a factorisation
   // while no pivot is delayed: where each entry lands in its node's front, and where the rows of each
   // node's contribution block land in its parent's front, as runs of consecutive positions.
-  std::vector<long> entryOffset;     // per entry slot: i + j·f in its node's front (i ≥ j)
+  std::vector<int> entryOffset;      // per entry slot: i + j·f in its node's front (i ≥ j)
   std::vector<int> relative;         // per row slot: its position in the parent's front
   std::vector<int> runStart, runs;   // per node: the first row (local index) of each run of its rows
   long reals = 0, ints = 0;          // storage of the factor without delayed pivots

@@ -50,7 +50,8 @@ struct IpoptSettings {
   std::map<std::string, std::string> options = {
       {"tol", "1e-6"}, {"max_iter", "100"}, {"mu_strategy", "monotone"}, {"hessian_approximation", "exact"},
       {"linear_solver", "ldlt"}, {"print_level", "0"}, {"sb", "yes"},
-      {"mumps_mem_percent", "10"}, {"mumps_pivot_order", "0"}, {"fast_step_computation", "yes"}};
+      {"mumps_mem_percent", "10"}, {"mumps_pivot_order", "0"}, {"fast_step_computation", "yes"},
+      {"ma27_la_init_factor", "1.5"}, {"ma27_liw_init_factor", "1.5"}};
   /// Applied on top of `options` for warm-started solves: the recipe that makes interior-point warm starts pay.
   std::map<std::string, std::string> warmOptions = {
       {"warm_start_init_point", "yes"}, {"mu_init", "1e-7"},
