@@ -103,11 +103,11 @@ class ThreadCache {
   const long budget_;
 };
 
-// The footstep MPC's KKT matrices take 12 patterns over a gait cycle, each analysed for 3–4 pairings (its
-// plain order and those of cold starts' iterates: 45 analyses of 150 kB in the first cycle of cold
-// updates). With room for 32 analyses the least recently used was always the next one needed and AMD
-// ran again on most cold updates (10 % of their time); 32 MB hold about 210 of them, or 9 of a 500-node
-// offline plan's (3.3 MB each, its patterns 4.5 MB).
+// The footstep MPC's KKT matrices take 12 patterns over a gait cycle, which cold starts' iterates pair
+// 2–4 ways each: 34 analyses of 150 kB in the first cycle of cold updates (45 while Ipopt's analysis call
+// added each pattern's plain one). With room for 32 analyses the least recently used was always the next
+// one needed and AMD ran again on most cold updates (10 % of their time); 32 MB hold about 210 of them,
+// or 9 of a 500-node offline plan's (3.3 MB each, its patterns 4.5 MB).
 thread_local ThreadCache<Pattern> patterns(32L << 20);
 thread_local ThreadCache<Symbolic> analyses(32L << 20);
 thread_local long analysisCount = 0;
@@ -521,18 +521,20 @@ void symmetricSwap(double* F, int f, int a, int b, int* index) {
   std::swap(index[a], index[b]);
 }
 
+// Two doubles in an SSE2 register (GCC's vector extension), loaded and stored unaligned.
+typedef double V2 __attribute__((vector_size(16)));
+V2 load(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+void store(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
+
 // C −= A Bᵀ on C's lower triangle (and, within the 4×4 blocks on its diagonal, a few entries above it,
 // which no one reads): C m×m (leading dimension ldc), A and B m×k (A's leading dimension lda, B's m).
 // Tiles of 4 rows × 4 columns of C accumulate in registers over k, so each loaded pair of A's entries
 // serves four columns; the sums run over q in order, the same arithmetic on any x86-64 (SSE2).
 void lowerUpdate(double* C, int ldc, const double* A, int lda, const double* B, int ldb, int m, int k) {
-  typedef double V2 __attribute__((vector_size(16)));
-  auto load = [](const double* p) {
-    V2 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  };
-  auto store = [](double* p, V2 v) { std::memcpy(p, &v, sizeof v); };
   int c0 = 0;
   for (; c0 + 4 <= m; c0 += 4) {
     int i = c0;
@@ -573,12 +575,10 @@ void lowerUpdate(double* C, int ldc, const double* A, int lda, const double* B, 
 
 // max_i |x_i| over n entries (0 for none), two lanes at a time.
 double absMax(const double* x, int n) {
-  typedef double V2 __attribute__((vector_size(16)));
   V2 g = {0.0, 0.0};
   int i = 0;
   for (; i + 2 <= n; i += 2) {
-    V2 v;
-    std::memcpy(&v, x + i, sizeof v);
+    V2 v = load(x + i);
     v = v < 0.0 ? -v : v;
     g = v > g ? v : g;
   }
@@ -719,7 +719,7 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
     p += 1;
   }
   res.eliminated = p;
-  // The contribution block: F[nfs:, nfs:] −= L₂₁ D L₂₁ᵀ, L₂₁ = L[nfs:, :k], as one product.
+  // The contribution block: F[nfs:, nfs:] −= L₂₁ D L₂₁ᵀ, L₂₁ = L[nfs:, :k], as one tiled product.
   const int m = f - nfs, k = p;
   if (m > 0 && k > 0) {
     using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;

@@ -43,7 +43,8 @@ struct Symbolic {
 };
 
 /// The pattern of triplets in `base`-based indices (1: Ipopt's Fortran convention), from this thread's
-/// cache of the last 32 patterns. Throws std::invalid_argument naming the first index out of range.
+/// cache of patterns (32 MB, the least recently used evicted). Throws std::invalid_argument naming the
+/// first index out of range.
 std::shared_ptr<const Pattern> patternOf(int n, long nz, const int* irn, const int* jcn, int base);
 /// The pattern with this serial number if this thread's cache still holds it, else null.
 std::shared_ptr<const Pattern> cachedPattern(long serial);
