@@ -31,11 +31,11 @@ add_dependencies(experiments viewer_bundle)
 add_library(solo::experiments ALIAS experiments)
 
 add_executable(solo12_walk tools/walk.cpp)
-target_link_libraries(solo12_walk PRIVATE solo::experiments solo_warnings)
+target_link_libraries(solo12_walk PRIVATE solo::experiments solo_warnings solo_allocator)
 
 add_executable(solo12_run tools/run.cpp)
-target_link_libraries(solo12_run PRIVATE solo::experiments solo_warnings)
+target_link_libraries(solo12_run PRIVATE solo::experiments solo_warnings solo_allocator)
 
 add_executable(solo12_experiment tools/experiment.cpp)
-target_link_libraries(solo12_experiment PRIVATE solo::experiments solo_warnings)
+target_link_libraries(solo12_experiment PRIVATE solo::experiments solo_warnings solo_allocator)
 add_dependencies(solo12_experiment solo12_walk)

@@ -39,4 +39,4 @@ if(SOLO_BUILD_TESTS)  # the same sources with Eigen's allocation guard, for the 
 endif()
 
 add_executable(solo12_offline_trajectory tools/offline_trajectory.cpp)
-target_link_libraries(solo12_offline_trajectory PRIVATE solo::ocp solo_warnings)
+target_link_libraries(solo12_offline_trajectory PRIVATE solo::ocp solo_warnings solo_allocator)

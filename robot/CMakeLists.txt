@@ -44,4 +44,4 @@ if(SOLO_BUILD_TESTS)
 endif()
 
 add_executable(solo12_model_summary tools/model_summary.cpp)
-target_link_libraries(solo12_model_summary PRIVATE robot solo_warnings)
+target_link_libraries(solo12_model_summary PRIVATE robot solo_warnings solo_allocator)

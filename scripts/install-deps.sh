@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev
   coinor-libipopt-dev libsuitesparse-dev   # Ipopt; AMD for our KKT factorisation
+  libtcmalloc-minimal4   # our executables' allocator (Ipopt allocates on every iteration)
   libbullet-dev libbullet-extras-dev
   liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   libsundials-dev

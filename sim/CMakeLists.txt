@@ -24,4 +24,4 @@ target_link_libraries(sim
 target_compile_definitions(sim PUBLIC $<BUILD_INTERFACE:SOLO_SIM_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs">)
 
 add_executable(solo12_board_emulator tools/board_emulator.cpp)
-target_link_libraries(solo12_board_emulator PRIVATE sim $<BUILD_INTERFACE:solo_warnings>)
+target_link_libraries(solo12_board_emulator PRIVATE sim $<BUILD_INTERFACE:solo_warnings> solo_allocator)

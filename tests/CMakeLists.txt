@@ -6,7 +6,7 @@ function(solo_add_test layer file)  # libraries follow
   get_filename_component(unit ${file} NAME_WE)
   set(name ${layer}_${unit})
   add_executable(${name} ${file})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main solo_warnings ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main solo_warnings solo_allocator ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -52,6 +52,14 @@ foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_run)
   add_test(NAME tools.${tool}.ExportsIpoptsTaskTimers
            COMMAND bash -c "nm -D --defined-only $<TARGET_FILE:${tool}> | grep -q ' T _ZN5Ipopt7CpuTimeEv$'")
 endforeach()
+
+# Every tool allocates through tcmalloc (solo_allocator): the dynamic linker binds their malloc there
+if(NOT SOLO_SANITIZE)
+  foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_run)
+    add_test(NAME tools.${tool}.AllocatesThroughTcmalloc
+             COMMAND bash -c "LD_DEBUG=bindings $<TARGET_FILE:${tool}> --help 2>&1 >/dev/null | grep -q \"to [^ ]*libtcmalloc_minimal[^ ]* .*symbol \\`malloc'\"")
+  endforeach()
+endif()
 
 # The CMake package: installed into a fresh prefix, an outside project built against it and run (not
 # in a sanitizer build: the outside project does not link the sanitizers' runtime)
