@@ -27,7 +27,7 @@ if(SOLO_SANITIZE)
 endif()
 
 # Our executables allocate through tcmalloc (Debian's libtcmalloc-minimal4): Ipopt allocates and frees its
-# vectors on every iteration, and with tcmalloc's per-thread caches an MPC update is 1.09–1.13× faster
+# vectors on every iteration, and with tcmalloc's per-thread caches an MPC update is 1.08–1.12× faster
 # than with glibc's malloc. Linked by the executables alone (target solo_allocator): not into the Python
 # module (an allocator cannot be loaded into a running process) nor into sanitizer builds (ASan has its own).
 add_library(solo_allocator INTERFACE)

@@ -46,20 +46,17 @@ foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_mode
   add_test(NAME tools.${tool}.Help COMMAND bash -c "out=$($<TARGET_FILE:${tool}> --help) && grep -q '^usage: ' <<< \"$out\"")
 endforeach()
 
-# Ipopt's task timers are ours (ocp/src/ipopt_timers.cpp) in every tool that solves with Ipopt: exported
-# by the executable, where libipopt's calls bind
+# Every tool that solves with Ipopt: Ipopt's task timers are ours (ocp/src/ipopt_timers.cpp), exported by
+# the executable, where libipopt's calls bind; and (not in sanitizer builds) it allocates through tcmalloc
+# (solo_allocator): the dynamic linker binds its malloc there
 foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_run)
   add_test(NAME tools.${tool}.ExportsIpoptsTaskTimers
            COMMAND bash -c "nm -D --defined-only $<TARGET_FILE:${tool}> | grep -q ' T _ZN5Ipopt7CpuTimeEv$'")
-endforeach()
-
-# Every tool allocates through tcmalloc (solo_allocator): the dynamic linker binds their malloc there
-if(NOT SOLO_SANITIZE)
-  foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_run)
+  if(NOT SOLO_SANITIZE)
     add_test(NAME tools.${tool}.AllocatesThroughTcmalloc
              COMMAND bash -c "LD_DEBUG=bindings $<TARGET_FILE:${tool}> --help 2>&1 >/dev/null | grep -q \"to [^ ]*libtcmalloc_minimal[^ ]* .*symbol \\`malloc'\"")
-  endforeach()
-endif()
+  endif()
+endforeach()
 
 # The CMake package: installed into a fresh prefix, an outside project built against it and run (not
 # in a sanitizer build: the outside project does not link the sanitizers' runtime)

@@ -6,8 +6,8 @@
 // libipopt calls through its PLT, so these definitions, linked into every binary that links ocp
 // (ocp/CMakeLists.txt), replace Ipopt's, and make no system call: CpuTime() reads the monotonic clock
 // (steady_clock: CLOCK_MONOTONIC, through the vDSO), SysTime() is 0. Ipopt's "CPU" times
-// (print_timing_statistics, its summary) are therefore elapsed times: a solve's CPU time while its thread runs unpreempted, more when it is not; its
-// max_cpu_time limits elapsed time.
+// (print_timing_statistics, its summary) are therefore elapsed times: a solve's CPU time while its
+// thread runs unpreempted, more when it is not; its max_cpu_time limits elapsed time.
 #include <chrono>
 
 #include "ocp/ipopt_mpc.hpp"
