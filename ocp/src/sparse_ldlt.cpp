@@ -4,6 +4,7 @@
 #include "ocp/sparse_ldlt.hpp"
 
 #include <amd.h>
+#include <emmintrin.h>
 
 #include <Eigen/Core>
 
@@ -49,12 +50,13 @@ long bytesOfVector(const V& v) {
 }
 long bytesOf(const Pattern& p) {
   return sizeof(p) + bytesOfVector(p.entryRow) + bytesOfVector(p.entryCol) + bytesOfVector(p.ap) + bytesOfVector(p.ai) +
-         bytesOfVector(p.aiEntry) + bytesOfVector(p.byDegree);
+         bytesOfVector(p.aiEntry) + bytesOfVector(p.byDegree) + bytesOfVector(p.diagonalEntries) +
+         bytesOfVector(p.offDiagonalEntries);
 }
 long bytesOf(const Symbolic& s) {
   long b = sizeof(s);
   for (const auto* v : {&s.partner, &s.colStart, &s.cols, &s.rowStart, &s.rows, &s.parent, &s.children, &s.entryStart,
-                        &s.relative, &s.runStart, &s.runs}) {
+                        &s.relative}) {
     b += bytesOfVector(*v);
   }
   return b + bytesOfVector(s.entry) + bytesOfVector(s.entryOffset);
@@ -129,7 +131,10 @@ std::shared_ptr<const Pattern> buildPattern(int n, long nz, const int* irn, cons
   p->nz = nz;
   p->hash = hash;
   p->entryRow.resize(nz), p->entryCol.resize(nz);
-  for (long t = 0; t < nz; ++t) p->entryRow[t] = irn[t] - base, p->entryCol[t] = jcn[t] - base;
+  for (long t = 0; t < nz; ++t) {
+    p->entryRow[t] = irn[t] - base, p->entryCol[t] = jcn[t] - base;
+    (irn[t] == jcn[t] ? p->diagonalEntries : p->offDiagonalEntries).push_back(static_cast<int>(t));
+  }
   // the symmetric adjacency without the diagonal, sorted, no duplicates
   std::vector<int>& ap = p->ap;
   std::vector<int>& ai = p->ai;
@@ -432,13 +437,6 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
       for (int q = s->colStart[v]; q < s->colStart[v + 1]; ++q) position[s->cols[q]] = -1;
       for (int q = s->rowStart[v]; q < s->rowStart[v + 1]; ++q) position[s->rows[q]] = -1;
     }
-    s->runStart.assign(nodes + 1, 0);  // a run starts at a row that does not follow its predecessor
-    for (int u = 0; u < nodes; ++u) {
-      s->runStart[u + 1] = s->runStart[u];
-      for (int q = s->rowStart[u]; q < s->rowStart[u + 1]; ++q) {
-        if (q == s->rowStart[u] || s->relative[q] != s->relative[q - 1] + 1) s->runs.push_back(q - s->rowStart[u]), ++s->runStart[u + 1];
-      }
-    }
   }
   s->reals = 0;
   s->ints = kHeader + nodes;
@@ -529,6 +527,9 @@ V2 load(const double* p) {
   return v;
 }
 void store(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
+// |v| and max(a, b) lane by lane (SSE2's andnpd and maxpd; for finite entries)
+V2 abs2(V2 v) { return _mm_andnot_pd(_mm_set1_pd(-0.0), v); }
+V2 max2(V2 a, V2 b) { return _mm_max_pd(a, b); }
 
 // C −= A Bᵀ on C's lower triangle (and, within the 4×4 blocks on its diagonal, a few entries above it,
 // which no one reads): C m×m (leading dimension ldc), A and B m×k (A's leading dimension lda, B's m).
@@ -578,9 +579,7 @@ double absMax(const double* x, int n) {
   V2 g = {0.0, 0.0};
   int i = 0;
   for (; i + 2 <= n; i += 2) {
-    V2 v = load(x + i);
-    v = v < 0.0 ? -v : v;
-    g = v > g ? v : g;
+    g = max2(g, abs2(load(x + i)));
   }
   double r = std::max(g[0], g[1]);
   for (; i < n; ++i) r = std::max(r, std::abs(x[i]));
@@ -618,19 +617,42 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
     }
     return std::max(g, absMax(&at(0, j) + tail, f - tail));
   };
+  // Eliminates the 1×1 pivot q: scales column q to L's and updates the later fully summed columns by
+  // it, the first of them in the same pass, whose largest |entry| below the diagonal it returns (−1 if
+  // q + 1 is not fully summed). (The columns beyond nfs: one product at the end.)
   auto eliminate1 = [&](int q) {
     const double d = at(q, q), inv = 1.0 / d;
-    const double* lc = &at(0, q);
-    for (int c = q + 1; c < nfs; ++c) {  // (the columns beyond nfs: one product at the end)
-      const double w = at(c, q) * inv;
-      if (w == 0.0) continue;
-      double* col = &at(0, c);
-      for (int i = c; i < f; ++i) col[i] -= w * lc[i];
-    }
     double* l = &at(0, q);
-    for (int i = q + 1; i < f; ++i) l[i] *= inv;
+    for (int c = q + 1; c < nfs; ++c) work[c] = l[c];  // column q's entries before scaling
+    double next = -1.0;
+    if (q + 1 == nfs) {
+      for (int i = q + 1; i < f; ++i) l[i] *= inv;
+    } else {
+      const int c = q + 1;
+      const double wc = work[c];
+      double* col = &at(0, c);
+      l[c] *= inv;
+      col[c] -= wc * l[c];
+      V2 g = {0.0, 0.0};
+      const V2 w2 = {wc, wc}, inv2 = {inv, inv};
+      int i = c + 1;
+      for (; i + 2 <= f; i += 2) {
+        const V2 li = load(l + i) * inv2, x = load(col + i) - w2 * li;
+        store(l + i, li), store(col + i, x);
+        g = max2(g, abs2(x));
+      }
+      next = std::max(g[0], g[1]);
+      for (; i < f; ++i) l[i] *= inv, col[i] -= wc * l[i], next = std::max(next, std::abs(col[i]));
+      for (int c2 = c + 1; c2 < nfs; ++c2) {
+        const double w = work[c2];
+        if (w == 0.0) continue;
+        double* col2 = &at(0, c2);
+        for (int r = c2; r < f; ++r) col2[r] -= w * l[r];
+      }
+    }
     pivot[q] = 1;
     if (d < 0.0) ++res.negative;
+    return next;
   };
   auto eliminate2 = [&](int q) {
     const double a = at(q, q), b = at(q + 1, q), c = at(q + 1, q + 1), det = a * c - b * b, inv = 1.0 / det;
@@ -672,17 +694,23 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
     if (r == p) r = j;
     symmetricSwap(F, f, p + 1, r, index);
   };
+  double known = -1.0;  // column p's largest |entry| below the diagonal when the last elimination took it
   while (p < nfs) {
     bool done = false;
     for (int j = p; j < nfs && !done; ++j) {
       int partner = -1;
-      const double g = columnMax(j, -1, &partner);
+      const bool fused = j == p && known >= 0.0;
+      const double g = fused ? known : columnMax(j, -1, &partner);
       const double d = std::abs(at(j, j));
+      known = -1.0;
       if (d > kZero * scale[index[j]] && d >= u * g) {
         symmetricSwap(F, f, p, j, index);
-        eliminate1(p);
+        known = eliminate1(p);
         p += 1, done = true;
-      } else if (partner >= 0 && accept2(j, partner, u)) {
+        continue;
+      }
+      if (fused) columnMax(j, -1, &partner);  // (its partner)
+      if (partner >= 0 && accept2(j, partner, u)) {
         place2(j, partner);
         eliminate2(p);
         p += 2, done = true;
@@ -767,21 +795,24 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   std::fill(w.partner.begin(), w.partner.begin() + n, -1);
   std::fill(w.offDiagonalMax.begin(), w.offDiagonalMax.begin() + n, 0.0);
   // diagonals, rows' largest entries (the zero-pivot test) and largest off-diagonal entries
-  for (long t = 0; t < P.nz; ++t) {
+  auto nonFinite = [&] {  // NaN or ±inf: no factorisation; the first such triplet named
+    for (res.nonFinite = 0; std::isfinite(values[res.nonFinite]);) ++res.nonFinite;
+    return res;
+  };
+  for (int t : P.diagonalEntries) {
+    const int i = P.entryRow[t];
+    const double v = std::abs(values[t]);
+    if (!(v <= std::numeric_limits<double>::max())) return nonFinite();
+    w.scale[i] = std::max(w.scale[i], v);
+    w.diagonal[i] += values[t];
+  }
+  for (int t : P.offDiagonalEntries) {
     const int i = P.entryRow[t], j = P.entryCol[t];
     const double v = std::abs(values[t]);
-    if (!(v <= std::numeric_limits<double>::max())) {  // NaN or ±inf: no factorisation
-      res.nonFinite = t;
-      return res;
-    }
-    w.scale[i] = std::max(w.scale[i], v);
-    w.scale[j] = std::max(w.scale[j], v);
-    if (i == j) {
-      w.diagonal[i] += values[t];
-    } else {
-      w.offDiagonalMax[i] = std::max(w.offDiagonalMax[i], v), w.offDiagonalMax[j] = std::max(w.offDiagonalMax[j], v);
-    }
+    if (!(v <= std::numeric_limits<double>::max())) return nonFinite();
+    w.offDiagonalMax[i] = std::max(w.offDiagonalMax[i], v), w.offDiagonalMax[j] = std::max(w.offDiagonalMax[j], v);
   }
+  for (int i = 0; i < n; ++i) w.scale[i] = std::max(w.scale[i], w.offDiagonalMax[i]);
   // A weak diagonal (|a_ii| < u max_j |a_ij|: no 1×1 pivot) is paired with its largest free neighbour,
   // the rows with fewest neighbours first (a slack has one: its multiplier).
   auto weak = [&](int i) { return std::abs(w.diagonal[i]) < u * w.offDiagonalMax[i]; };
@@ -836,7 +867,9 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
     ensure(w.index, f);
     ensure(w.pivot, f);
     ensure(w.location, f);
-    double* F = w.front.data();
+    // the front in place, where its columns of L are stored, when the factor has room for all of it
+    const bool inPlace = fits && realPos + static_cast<long>(f) * f <= lreals;
+    double* F = inPlace ? factor + realPos : w.front.data();
     for (int c = 0; c < f; ++c) std::fill(F + static_cast<long>(c) * f + c, F + static_cast<long>(c + 1) * f, 0.0);
     int* index = w.index.data();
     int l = 0;
@@ -846,25 +879,17 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
     }
     for (int q = s.rowStart[v]; q < s.rowStart[v + 1]; ++q) index[l++] = s.rows[q];
     auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
-    if (ndel == 0) {  // the analysis' layout: its precomputed positions; extend-add along runs
+    if (ndel == 0) {  // the analysis' layout: its precomputed positions
       for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) F[s.entryOffset[e]] += values[s.entry[e]];
       for (size_t c = firstChild; c < w.stack.size(); ++c) {
         const Workspace::Block& blk = w.stack[c];
         const int m = blk.m;
         const double* cv = &w.stackValues[blk.values];
         const int* rel = &s.relative[s.rowStart[blk.node]];
-        const int* run = &s.runs[s.runStart[blk.node]];
-        const int runs = s.runStart[blk.node + 1] - s.runStart[blk.node];
-        int r0 = 0;
         for (int a = 0; a < m; ++a) {
-          while (r0 + 1 < runs && run[r0 + 1] <= a) ++r0;
           const double* src = cv + static_cast<long>(a) * m;
           double* dst = F + static_cast<long>(rel[a]) * f;
-          for (int r = r0; r < runs; ++r) {
-            const int b0 = std::max(run[r], a), b1 = r + 1 < runs ? run[r + 1] : m;
-            double* d = dst + (rel[run[r]] - run[r]);
-            for (int b = b0; b < b1; ++b) d[b] += src[b];
-          }
+          for (int b = a; b < m; ++b) dst[rel[b]] += src[b];
         }
       }
     } else {  // delayed columns shift the layout: positions through the map
@@ -912,7 +937,7 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
     // store L's columns and the node's record
     const long needReals = static_cast<long>(f) * k, needInts = kNodeHeader + f + k;
     if (fits && realPos + needReals <= lreals && intPos + needInts <= lints) {
-      std::memcpy(factor + realPos, F, sizeof(double) * needReals);
+      if (!inPlace) std::memcpy(factor + realPos, F, sizeof(double) * needReals);
       ifactor[kHeader + v] = static_cast<int>(intPos);
       int* node = ifactor + intPos;
       node[0] = f, node[1] = k;
@@ -980,6 +1005,16 @@ bool solve(const double* factor, const int* ifactor, double* x, double* w) {
         w[p] = (c * y0 - b * y1) / det;
         w[p + 1] = (a * y1 - b * y0) / det;
         p += 2;
+      } else if (pivot[p] == 1 && p + 1 < k && pivot[p + 1] == 1) {  // two 1×1 pivots in one pass
+        const double* l1 = l0 + f;
+        const double y0 = w[p], y1 = w[p + 1] - l0[p + 1] * y0;
+        const V2 y0v = {y0, y0}, y1v = {y1, y1};
+        int i = p + 2;
+        for (; i + 2 <= f; i += 2) store(w + i, load(w + i) - (load(l0 + i) * y0v + load(l1 + i) * y1v));
+        for (; i < f; ++i) w[i] -= l0[i] * y0 + l1[i] * y1;
+        w[p] = y0 / l0[p];
+        w[p + 1] = y1 / l1[p + 1];
+        p += 2;
       } else {
         const double y = w[p];
         for (int i = p + 1; i < f; ++i) w[i] -= l0[i] * y;
@@ -994,6 +1029,21 @@ bool solve(const double* factor, const int* ifactor, double* x, double* w) {
     for (int q = 0; q < f; ++q) w[q] = x[index[q]];
     for (int p = k - 1; p >= 0; --p) {
       const double* l = L + static_cast<long>(p) * f;
+      if (pivot[p] == 1 && p > 0 && pivot[p - 1] == 1) {  // two 1×1 pivots in one pass
+        const double* l0 = l - f;
+        V2 s0 = {0.0, 0.0}, s1 = {0.0, 0.0};
+        int i = p + 1;
+        for (; i + 2 <= f; i += 2) {
+          const V2 wi = load(w + i);
+          s0 += load(l0 + i) * wi, s1 += load(l + i) * wi;
+        }
+        double t0 = s0[0] + s0[1], t1 = s1[0] + s1[1];
+        for (; i < f; ++i) t0 += l0[i] * w[i], t1 += l[i] * w[i];
+        w[p] -= t1;
+        w[p - 1] -= t0 + l0[p] * w[p];
+        p -= 1;
+        continue;
+      }
       const int from = pivot[p] == 2 ? p + 2 : p + 1;  // (p + 1, p) of a 2×2 block is D's
       if (pivot[p] != 0 && from < f) {
         w[p] -= Eigen::Map<const Eigen::VectorXd>(l + from, f - from).dot(Eigen::Map<const Eigen::VectorXd>(w + from, f - from));

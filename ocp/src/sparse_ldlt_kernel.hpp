@@ -14,6 +14,7 @@ struct Pattern {
   std::vector<int> ap, ai;              // adjacency, column-compressed, sorted, no duplicates
   std::vector<long> aiEntry;            // per adjacency slot: a triplet holding that entry
   std::vector<int> byDegree;            // the rows by increasing degree (then index)
+  std::vector<int> diagonalEntries, offDiagonalEntries;  // the triplets on and off the diagonal
   std::uint64_t hash = 0;
   long serial = 0;  // unique per pattern object in the process
 };
@@ -34,10 +35,9 @@ struct Symbolic {
   std::vector<int> entry;
   // The fronts' layout without delayed pivots (a node's columns, then its rows), used by a factorisation
   // while no pivot is delayed: where each entry lands in its node's front, and where the rows of each
-  // node's contribution block land in its parent's front, as runs of consecutive positions.
+  // node's contribution block land in its parent's front.
   std::vector<int> entryOffset;      // per entry slot: i + j·f in its node's front (i ≥ j)
   std::vector<int> relative;         // per row slot: its position in the parent's front
-  std::vector<int> runStart, runs;   // per node: the first row (local index) of each run of its rows
   long reals = 0, ints = 0;          // storage of the factor without delayed pivots
   int maxFront = 0;
 };
