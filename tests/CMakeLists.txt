@@ -46,6 +46,10 @@ foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_mode
   add_test(NAME tools.${tool}.Help COMMAND bash -c "out=$($<TARGET_FILE:${tool}> --help) && grep -q '^usage: ' <<< \"$out\"")
 endforeach()
 
+# a bad heap prefault is an error naming the value
+add_test(NAME tools.solo12_offline_trajectory.RejectsABadPrefault
+         COMMAND bash -c "out=$($<TARGET_FILE:solo12_offline_trajectory> --prefault-mb 12x 2>&1); test $? -eq 2 && grep -q \"prefault-mb '12x'\" <<< \"$out\"")
+
 # Every tool that solves with Ipopt: Ipopt's task timers are ours (ocp/src/ipopt_timers.cpp), exported by
 # the executable, where libipopt's calls bind; and (not in sanitizer builds) it allocates through tcmalloc
 # (solo_allocator): the dynamic linker binds its malloc there

@@ -264,7 +264,8 @@ void BM_InfeasibleUpdate(benchmark::State& st) {
 BENCHMARK(BM_InfeasibleUpdate)->Arg(0)->Arg(1)->ArgName("after")->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Offline planning: a profile of N nodes (accelerating to 0.5 m/s and turning) solved once, cold, every
-// foothold free; N = 500 is the 10 s forward scenario itself.
+// foothold free; N = 500 is the 10 s forward scenario itself. fresh:1 empties our solver's caches before
+// each plan, as in the first plan of a process (which also first touches its memory).
 void BM_OfflinePlan(benchmark::State& st) {
   const int N = static_cast<int>(st.range(0));
   const CentroidalFormulation f(OcpConfig{}, constants(), Variant::Footsteps);
@@ -277,7 +278,9 @@ void BM_OfflinePlan(benchmark::State& st) {
   bool ok = true;
   const long analysesBefore = SparseLdlt::analysesOnThisThread();
   const long factorisationsBefore = SparseLdlt::factorisationsOnThisThread();
+  const bool fresh = st.range(2) == 1;
   for (auto _ : st) {
+    if (fresh) SparseLdlt::forgetAnalysesOnThisThread();
     const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, h);
     iterations = t.plan.iterations;
     ok = ok && t.plan.ok;
@@ -291,11 +294,12 @@ void BM_OfflinePlan(benchmark::State& st) {
   }
   st.counters["us_per_node"] = benchmark::Counter(N, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   if (!ok) st.SkipWithError("the offline plan failed");
-  st.SetLabel(solverName(st.range(1)));
+  st.SetLabel(std::string(solverName(st.range(1))) + (fresh ? ", caches emptied" : ""));
 }
 BENCHMARK(BM_OfflinePlan)
-    ->ArgsProduct({{60, 125, 250, 500}, {0, 1}})
-    ->ArgNames({"nodes", "solver"})
+    ->ArgsProduct({{60, 125, 250, 500}, {0, 1}, {0}})
+    ->Args({500, 0, 1})
+    ->ArgNames({"nodes", "solver", "fresh"})
     ->Unit(benchmark::kMillisecond);
 
 // One KKT system of the footstep MPC as Ipopt builds it (captured at the first factorisation of the
@@ -387,6 +391,46 @@ void BM_KktFactorSolve(benchmark::State& st) {
   st.counters["nonzeros"] = static_cast<double>(kkt.values.size());
 }
 BENCHMARK(BM_KktFactorSolve)->Arg(0)->Arg(1)->Arg(2)->ArgName("solver")->Unit(benchmark::kMicrosecond);
+
+// The first factorise + solve of a pattern (our solver's caches emptied each time: the pattern, its
+// analysis, then the numbers), on the footstep MPC's KKT system (problem 0) and on the first of the
+// 500-node offline plan (problem 1).
+const KktMatrix& offlineKkt() {
+  static const KktMatrix kkt = [] {
+    const CentroidalFormulation f(OcpConfig{}, constants(), Variant::Footsteps);
+    KktMatrix m;
+    captureNextIpoptKkt(&m);
+    planOffline(f, VelocityProfile::named("forward"), GaitType::Trot, offlineSettings(), constants().comHeight);
+    return m;
+  }();
+  return kkt;
+}
+
+void BM_KktFirstFactorSolve(benchmark::State& st) {
+  const KktMatrix& kkt = st.range(0) == 0 ? footstepKkt() : offlineKkt();
+  std::vector<double> rhs(kkt.n);
+  const long before = SparseLdlt::analysesOnThisThread();
+  for (auto _ : st) {
+    SparseLdlt::forgetAnalysesOnThisThread();
+    SparseLdlt ldlt;
+    ldlt.analyse(kkt.n, kkt.rows, kkt.cols);
+    ldlt.factorize(kkt.values, 1e-8);
+    for (int i = 0; i < kkt.n; ++i) rhs[i] = std::sin(1.0 + i);
+    ldlt.solve(rhs.data());
+    benchmark::DoNotOptimize(rhs.data());
+  }
+  st.counters["analyses"] =
+      benchmark::Counter(static_cast<double>(SparseLdlt::analysesOnThisThread() - before), benchmark::Counter::kAvgIterations);
+  SparseLdlt ldlt;
+  ldlt.analyse(kkt.n, kkt.rows, kkt.cols);
+  ldlt.factorize(kkt.values, 1e-8);
+  st.counters["factor_reals"] = static_cast<double>(ldlt.factorEntries());
+  st.counters["fronts"] = ldlt.fronts();
+  st.counters["n"] = kkt.n;
+  st.counters["nonzeros"] = static_cast<double>(kkt.values.size());
+  st.SetLabel(st.range(0) == 0 ? "footstep MPC" : "offline plan, 500 nodes");
+}
+BENCHMARK(BM_KktFirstFactorSolve)->Arg(0)->Arg(1)->ArgName("problem")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

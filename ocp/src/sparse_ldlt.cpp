@@ -82,6 +82,7 @@ class ThreadCache {
     }
     return latest ? latest->value : nullptr;
   }
+  void clear() { entries_.clear(), bytes_ = 0; }
   void insert(std::shared_ptr<const T> v) {
     const long b = bytesOf(*v);
     while (!entries_.empty() && (entries_.size() >= kMaxEntries || bytes_ + b > budget_)) {
@@ -131,6 +132,7 @@ std::shared_ptr<const Pattern> buildPattern(int n, long nz, const int* irn, cons
   p->nz = nz;
   p->hash = hash;
   p->entryRow.resize(nz), p->entryCol.resize(nz);
+  p->offDiagonalEntries.reserve(nz);
   for (long t = 0; t < nz; ++t) {
     p->entryRow[t] = irn[t] - base, p->entryCol[t] = jcn[t] - base;
     (irn[t] == jcn[t] ? p->diagonalEntries : p->offDiagonalEntries).push_back(static_cast<int>(t));
@@ -140,21 +142,18 @@ std::shared_ptr<const Pattern> buildPattern(int n, long nz, const int* irn, cons
   std::vector<int>& ai = p->ai;
   ap.assign(n + 1, 0);
   std::vector<int> deg(n, 0);
-  for (long t = 0; t < nz; ++t) {
-    const int i = p->entryRow[t], j = p->entryCol[t];
-    if (i != j) ++deg[i], ++deg[j];
-  }
+  for (int t : p->offDiagonalEntries) ++deg[p->entryRow[t]], ++deg[p->entryCol[t]];
   for (int j = 0; j < n; ++j) ap[j + 1] = ap[j] + deg[j];
   ai.resize(ap[n]);
-  std::vector<long> entryOf(ap[n]);
+  std::vector<int>& entryOf = p->aiEntry;
+  entryOf.resize(ap[n]);
   std::vector<int> next(ap.begin(), ap.end() - 1);
-  for (long t = 0; t < nz; ++t) {
+  for (int t : p->offDiagonalEntries) {
     const int i = p->entryRow[t], j = p->entryCol[t];
-    if (i != j) entryOf[next[j]] = t, ai[next[j]++] = i, entryOf[next[i]] = t, ai[next[i]++] = j;
+    entryOf[next[j]] = t, ai[next[j]++] = i, entryOf[next[i]] = t, ai[next[i]++] = j;
   }
-  p->aiEntry.resize(ap[n]);
-  int w = 0;
-  std::vector<std::pair<int, long>> column;
+  int w = 0;  // (each column sorted and compacted in place: w never passes its start)
+  std::vector<std::pair<int, int>> column;
   for (int j = 0; j < n; ++j) {
     const int begin = ap[j], end = ap[j + 1];
     column.clear();
@@ -162,7 +161,7 @@ std::shared_ptr<const Pattern> buildPattern(int n, long nz, const int* irn, cons
     std::sort(column.begin(), column.end());
     ap[j] = w;
     for (size_t q = 0; q < column.size(); ++q) {
-      if (q == 0 || column[q].first != column[q - 1].first) ai[w] = column[q].first, p->aiEntry[w++] = column[q].second;
+      if (q == 0 || column[q].first != column[q - 1].first) ai[w] = column[q].first, entryOf[w++] = column[q].second;
     }
   }
   ap[n] = w;
@@ -287,38 +286,67 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   for (int k = 0; k < n; ++k) par[k] = parent[post[k]] == -1 ? -1 : rank[parent[post[k]]];
 
   // Column structures below the diagonal (postorder positions): A's column merged with the children's.
-  std::vector<std::vector<int>> structure(n);
+  // In postorder a column's children are the last structures on a stack; each is merged into its parent
+  // and dropped, except (sorted) those of the last columns of fundamental supernodes, the nodes' rows.
   std::vector<int> count(n), childCount(n, 0);
+  for (int k = 0; k < n; ++k) {
+    if (par[k] != -1) ++childCount[par[k]];
+  }
+  // Fundamental supernodes: k + 1 continues k's when k is its only child and the structures nest, or
+  // when k and k + 1 are a pair (one front for a pair).
+  auto continues = [&](int k, int next) {
+    return next == k + 1 && par[k] == next &&
+           (partner[var[k]] == var[next] || (childCount[next] == 1 && count[k] == count[next] + 1));
+  };
+  std::vector<int> savedStart(n, -1), saved;  // per supernode's last column: its structure, sorted
   {
-    std::vector<int> mark(n, -1);
-    std::vector<std::vector<int>> kids(n);
+    std::vector<int> mark(n, -1), stack, stackStart, built;  // (stackStart: one per structure on the stack)
+    auto save = [&](const int* st, int size, int k) {
+      savedStart[k] = static_cast<int>(saved.size());
+      saved.insert(saved.end(), st, st + size);
+      std::sort(saved.end() - size, saved.end());
+    };
     for (int k = 0; k < n; ++k) {
-      if (par[k] != -1) kids[par[k]].push_back(k), ++childCount[par[k]];
-    }
-    for (int k = 0; k < n; ++k) {
-      std::vector<int>& st = structure[k];
+      built.clear();
       mark[k] = k;
       const int j = var[k];
       for (int q = ap[j]; q < ap[j + 1]; ++q) {
         const int r = colPos[ai[q]];
-        if (r > k && mark[r] != k) mark[r] = k, st.push_back(r);
+        if (r > k && mark[r] != k) mark[r] = k, built.push_back(r);
       }
-      for (int c : kids[k]) {
-        for (int r : structure[c]) {
-          if (mark[r] != k) mark[r] = k, st.push_back(r);
+      const int firstChild = static_cast<int>(stackStart.size()) - childCount[k];
+      for (int c = firstChild; c < static_cast<int>(stackStart.size()); ++c) {
+        const int end = c + 1 < static_cast<int>(stackStart.size()) ? stackStart[c + 1] - 1 : static_cast<int>(stack.size());
+        for (int q = stackStart[c]; q < end; ++q) {
+          const int r = stack[q];
+          if (mark[r] != k) mark[r] = k, built.push_back(r);
         }
       }
-      std::sort(st.begin(), st.end());
-      count[k] = static_cast<int>(st.size());
+      count[k] = static_cast<int>(built.size());
+      // the children, on the stack (a child's column is its structure's first entry, kept aside)
+      for (int c = firstChild; c < static_cast<int>(stackStart.size()); ++c) {
+        const int end = c + 1 < static_cast<int>(stackStart.size()) ? stackStart[c + 1] - 1 : static_cast<int>(stack.size());
+        const int col = stack[stackStart[c] - 1];
+        if (!continues(col, k)) save(&stack[stackStart[c]], end - stackStart[c], col);
+      }
+      if (firstChild < static_cast<int>(stackStart.size())) {
+        stack.resize(stackStart[firstChild] - 1);
+        stackStart.resize(firstChild);
+      }
+      if (par[k] == -1) {
+        save(built.data(), count[k], k);
+      } else {
+        stack.push_back(k);
+        stackStart.push_back(static_cast<int>(stack.size()));
+        stack.insert(stack.end(), built.begin(), built.end());
+      }
     }
   }
 
-  // Fundamental supernodes: k + 1 continues k's when k is its only child and the structures nest.
   std::vector<int> snodeOf(n);
   std::vector<int> snodeFirst, snodeLast;
   for (int k = 0; k < n; ++k) {
-    const bool pair = k > 0 && partner[var[k - 1]] == var[k] && par[k - 1] == k;  // one front for a pair
-    if (k > 0 && par[k - 1] == k && (pair || (childCount[k] == 1 && count[k - 1] == count[k] + 1))) {
+    if (k > 0 && continues(k - 1, k)) {
       snodeOf[k] = snodeOf[k - 1];
       snodeLast.back() = k;
     } else {
@@ -392,8 +420,8 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   for (int v = 0; v < nodes; ++v) s->rowStart[v + 1] = s->rowStart[v] + count[nodeLast[v]];
   s->rows.resize(s->rowStart[nodes]);
   for (int v = 0; v < nodes; ++v) {
-    const std::vector<int>& st = structure[nodeLast[v]];
-    for (size_t q = 0; q < st.size(); ++q) s->rows[s->rowStart[v] + q] = var[st[q]];
+    const int* st = &saved[savedStart[nodeLast[v]]];
+    for (int q = 0; q < count[nodeLast[v]]; ++q) s->rows[s->rowStart[v] + q] = var[st[q]];
   }
   // Entries by node: the node of the earlier of their two columns.
   s->entryStart.assign(nodes + 1, 0);
@@ -481,10 +509,6 @@ std::shared_ptr<const Symbolic> analysisFor(const std::shared_ptr<const Pattern>
   return s;
 }
 }  // namespace
-
-std::shared_ptr<const Symbolic> plainAnalysis(const std::shared_ptr<const Pattern>& p) {
-  return analysisFor(p, std::vector<int>(p->n, -1));
-}
 
 std::shared_ptr<const Symbolic> latestAnalysis(const std::shared_ptr<const Pattern>& p) {
   return analyses.findLatest([&](const Symbolic& s) { return s.pattern == p; });
@@ -1064,10 +1088,7 @@ SparseLdlt::~SparseLdlt() = default;
 void SparseLdlt::analyse(int n, const std::vector<int>& rows, const std::vector<int>& cols) {
   if (rows.size() != cols.size()) throw std::invalid_argument("sparse LDLT: rows and cols differ in length");
   pattern_ = ldlt::patternOf(n, static_cast<long>(rows.size()), rows.data(), cols.data(), 0);
-  const auto plain = ldlt::plainAnalysis(pattern_);
-  keptAnalysis_ = 0;
-  reals_.assign(plain->reals, 0.0);
-  ints_.assign(plain->ints, 0);
+  keptAnalysis_ = 0;  // (the analysis waits for the values, which pair the weak diagonals)
 }
 
 bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) {
@@ -1089,7 +1110,7 @@ bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) 
                                   std::to_string(pattern_->entryCol[r.nonFinite]) + ") is " +
                                   std::to_string(values[r.nonFinite]));
     }
-    if (!r.stored) {  // delayed pivots made the factor larger than the analysis said
+    if (!r.stored) {  // the first factorisation, or delayed pivots made the factor larger
       reals_.resize(r.reals), ints_.resize(r.ints);
       continue;
     }
@@ -1101,6 +1122,7 @@ bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) 
 }
 
 long SparseLdlt::analysesOnThisThread() { return ldlt::analysisCount; }
+void SparseLdlt::forgetAnalysesOnThisThread() { ldlt::patterns.clear(), ldlt::analyses.clear(); }
 long SparseLdlt::factorisationsOnThisThread() { return ldlt::factorisationCount; }
 
 void SparseLdlt::solve(double* rhs) const {

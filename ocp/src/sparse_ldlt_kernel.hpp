@@ -12,7 +12,7 @@ struct Pattern {
   long nz = 0;
   std::vector<int> entryRow, entryCol;  // per triplet
   std::vector<int> ap, ai;              // adjacency, column-compressed, sorted, no duplicates
-  std::vector<long> aiEntry;            // per adjacency slot: a triplet holding that entry
+  std::vector<int> aiEntry;             // per adjacency slot: a triplet holding that entry
   std::vector<int> byDegree;            // the rows by increasing degree (then index)
   std::vector<int> diagonalEntries, offDiagonalEntries;  // the triplets on and off the diagonal
   std::uint64_t hash = 0;
@@ -49,8 +49,6 @@ std::shared_ptr<const Pattern> patternOf(int n, long nz, const int* irn, const i
 /// The pattern with this serial number if this thread's cache still holds it, else null.
 std::shared_ptr<const Pattern> cachedPattern(long serial);
 
-/// The analysis without pairing (every diagonal taken as nonzero): the factor's size before values.
-std::shared_ptr<const Symbolic> plainAnalysis(const std::shared_ptr<const Pattern>& p);
 /// The analysis of this pattern (any pairing) this thread used last, or null if none is cached.
 std::shared_ptr<const Symbolic> latestAnalysis(const std::shared_ptr<const Pattern>& p);
 

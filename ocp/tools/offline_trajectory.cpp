@@ -1,31 +1,43 @@
 // Plans a whole scenario once with the hard-constraint NLP and writes it as a trajectory file.
 //   solo12_offline_trajectory [--scenario forward|s-curve|stand] [--variant footsteps|nonlinear|linear]
-//                             [--out DIR]
+//                             [--out DIR] [--prefault-mb N]
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
 #include "ocp/offline.hpp"
+#include "robot/realtime.hpp"
 #include "robot/robot.hpp"
 
 int main(int argc, char** argv) {
   std::string scenario = "forward", variant = "footsteps", out;
+  int prefaultMb = -1;  // (−1: by the number of nodes)
   std::string command;
   for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::printf("usage: %s [--scenario NAME] [--variant NAME] [--out DIR]\n"
+      std::printf("usage: %s [--scenario NAME] [--variant NAME] [--out DIR] [--prefault-mb N]\n"
                   "Plans a whole scenario once with the hard-constraint Ipopt NLP and writes trajectory.csv and\n"
                   "metadata.json.\n"
-                  "  --scenario NAME  forward | s-curve | stand | turn (default forward)\n"
-                  "  --variant NAME   footsteps | nonlinear | linear (default footsteps)\n"
-                  "  --out DIR        output folder (default runs/offline-SCENARIO-VARIANT)\n",
+                  "  --scenario NAME   forward | s-curve | stand | turn (default forward)\n"
+                  "  --variant NAME    footsteps | nonlinear | linear (default footsteps)\n"
+                  "  --out DIR         output folder (default runs/offline-SCENARIO-VARIANT)\n"
+                  "  --prefault-mb N   heap faulted in before planning, in MB (default 0.08 per node; 0: none)\n",
                   argv[0]);
       return 0;
     }
     if ((a == "--scenario" || a == "--variant" || a == "--out") && i + 1 < argc) {
       (a == "--scenario" ? scenario : a == "--variant" ? variant : out) = argv[++i];
+    } else if (a == "--prefault-mb" && i + 1 < argc) {
+      char* end = nullptr;
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || end == argv[i] || v < 0 || v > 65536) {
+        std::fprintf(stderr, "error: --prefault-mb '%s' is not a whole number of MB in [0, 65536]\n", argv[i]);
+        return 2;
+      }
+      prefaultMb = static_cast<int>(v);
     } else {
       std::fprintf(stderr, "usage: %s [--scenario NAME] [--variant NAME] [--out DIR]\n(unknown argument '%s'; --help for more)\n", argv[0],
                    a.c_str());
@@ -40,8 +52,13 @@ int main(int argc, char** argv) {
     const CentroidalFormulation f(OcpConfig{}, rc, parseVariant(variant));
     const VelocityProfile profile = VelocityProfile::named(scenario);
     const IpoptSettings settings = offlineSettings();
-    std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(),
-                static_cast<int>(profile.duration() / f.config().dt), variant.c_str());
+    const int nodes = static_cast<int>(profile.duration() / f.config().dt);
+    // The plan's heap (about 80 kB per node, the 500-node plan's peak 40 MB) faulted in first: its first
+    // touch, 4 kB per page fault, would otherwise cost about a third of the plan.
+    const std::size_t prefault = prefaultMb >= 0 ? static_cast<std::size_t>(prefaultMb) << 20 : nodes * std::size_t{80} << 10;
+    robot::realtime::prefaultHeap(prefault);
+    std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(), nodes,
+                variant.c_str());
     const OfflineTrajectory t = planOffline(f, profile, GaitType::Trot, settings, rc.comHeight);
     std::printf("%s after %d iterations, %.2f s%s\n", t.plan.status, t.plan.iterations, t.plan.solveSeconds,
                 t.plan.ok ? "; the friction and kinematic constraints hold as hard constraints" : " (no valid plan)");

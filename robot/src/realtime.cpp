@@ -5,6 +5,8 @@
 #include <sys/mman.h>
 
 #include <cerrno>
+#include <cstdint>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -33,6 +35,19 @@ Status setUp(bool lockMemory, int priority) {
     }
   }
   return s;
+}
+
+bool prefaultHeap(std::size_t bytes) {
+  if (bytes == 0) return false;
+  constexpr std::size_t kHuge = 2u << 20, kPage = 4096;
+  auto* p = static_cast<char*>(std::malloc(bytes));
+  if (!p) return false;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  const bool huge = end > begin && ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
+  for (std::size_t i = 0; i < bytes; i += kPage) static_cast<volatile char*>(p)[i] = 0;
+  std::free(p);
+  return huge;
 }
 
 double now() {

@@ -200,6 +200,12 @@ TEST(SparseLdlt, RefactorisationWithNewValuesAndRepeatedAnalysis) {
     EXPECT_EQ(ldlt.negativeEigenvalues(), eigenInertia(b.dense()).negative);
   }
   EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), analyses);  // the same pattern and pairing: no new analysis
+  ocp::SparseLdlt::forgetAnalysesOnThisThread();  // (as a benchmark of a first factorisation does)
+  ocp::SparseLdlt again;
+  again.analyse(a.n, a.rows, a.cols);
+  ASSERT_TRUE(again.factorize(a.values));
+  EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), analyses + 1);
+  EXPECT_EQ(again.negativeEigenvalues(), eigenInertia(a.dense()).negative);
 }
 
 
@@ -208,17 +214,19 @@ TEST(SparseLdlt, RefactorisationWithNewValuesAndRepeatedAnalysis) {
 // is re-analysed and still exact.
 TEST(SparseLdlt, TheCachesEvictTheLeastRecentlyUsedAnalysis) {
   std::vector<Triplets> all{kkt(70, 40, 0.0, 21)};
-  for (int s = 1; s < 300; ++s) all.push_back(kkt(6 + s % 7, 3 + s / 7, 0.0, 1000 + s));  // (analysed only)
+  for (int s = 1; s < 300; ++s) all.push_back(kkt(6 + s % 7, 3 + s / 7, 0.0, 1000 + s));
   ocp::SparseLdlt first;
   first.analyse(all[0].n, all[0].rows, all[0].cols);
   ASSERT_TRUE(first.factorize(all[0].values));
   for (const Triplets& t : all) {
     ocp::SparseLdlt ldlt;
     ldlt.analyse(t.n, t.rows, t.cols);
+    ldlt.factorize(t.values);
   }
   long before = ocp::SparseLdlt::analysesOnThisThread();
   ocp::SparseLdlt last;
   last.analyse(all.back().n, all.back().rows, all.back().cols);
+  last.factorize(all.back().values);
   EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), before) << "the last pattern's analysis was evicted";
   ASSERT_TRUE(first.factorize(all[0].values));  // its analyses evicted: analysed again
   EXPECT_GT(ocp::SparseLdlt::analysesOnThisThread(), before);

@@ -41,6 +41,8 @@ class SparseLdlt {
   long factorEntries() const { return factorEntries_; }  ///< reals stored by the factor
   /// Symbolic analyses computed on this thread so far (a pattern and pairing seen before costs none).
   static long analysesOnThisThread();
+  /// Empties this thread's caches of patterns and analyses (benchmarks of a first factorisation).
+  static void forgetAnalysesOnThisThread();
   /// Numeric factorisations run on this thread so far (Ipopt's included: its inertia corrections repeat them).
   static long factorisationsOnThisThread();
 

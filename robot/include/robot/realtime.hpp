@@ -1,6 +1,8 @@
 #pragma once
 // What a 1 kHz loop on a general-purpose Linux needs: memory locked, a real-time priority when the
-// process is permitted one (and said when it is not), absolute-time sleeps on the monotonic clock.
+// process is permitted one (and said when it is not), absolute-time sleeps on the monotonic clock; and
+// a heap faulted in before the work that needs it.
+#include <cstddef>
 #include <string>
 
 namespace robot::realtime {
@@ -16,6 +18,14 @@ struct Status {
 /// Locks current and future memory (if lockMemory) and gives the calling thread SCHED_FIFO `priority`
 /// (if > 0). Never throws: what fails is reported.
 Status setUp(bool lockMemory, int priority);
+
+/// Touches `bytes` of the allocator's heap once, so that later allocations reuse memory already
+/// mapped instead of page-faulting it in 4 kB at a time: malloc, transparent huge pages asked for
+/// (madvise, where the kernel offers them), every page written, free. An allocator that keeps freed
+/// memory (tcmalloc, the executables' allocator) hands these pages out again; one that unmaps large
+/// blocks (glibc's) loses only the time spent. Returns whether the kernel took the request for huge
+/// pages (it may still map small ones).
+bool prefaultHeap(std::size_t bytes);
 
 /// Seconds on CLOCK_MONOTONIC.
 double now();
