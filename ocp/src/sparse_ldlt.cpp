@@ -55,7 +55,7 @@ long bytesOf(const Pattern& p) {
 }
 long bytesOf(const Symbolic& s) {
   long b = sizeof(s);
-  for (const auto* v : {&s.partner, &s.colStart, &s.cols, &s.rowStart, &s.rows, &s.parent, &s.children, &s.entryStart,
+  for (const auto* v : {&s.partner, &s.nodeOf, &s.colStart, &s.cols, &s.rowStart, &s.rows, &s.parent, &s.children, &s.entryStart,
                         &s.relative}) {
     b += bytesOfVector(*v);
   }
@@ -398,6 +398,8 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   s->children.assign(nodes, 0);
   std::vector<int> colNode(n);
   for (int k = 0; k < n; ++k) colNode[k] = nodeOf[findRoot(snodeOf[k])];
+  s->nodeOf.resize(n);
+  for (int k = 0; k < n; ++k) s->nodeOf[var[k]] = colNode[k];
   std::vector<int> nodeLast(nodes);
   for (int q = 0; q < ns; ++q) {
     if (into[q] != q) continue;
@@ -843,14 +845,23 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   std::shared_ptr<const Symbolic> symbolic;
   if (last && *last != 0) {  // the sequence's previous analysis, while its pairing holds
     symbolic = analyses.find([&](const Symbolic& s) { return s.serial == *last && s.pattern == pattern; });
+    auto strong = [&](int i, int q) { return std::abs(values[P.aiEntry[q]]) >= kPairKept * w.offDiagonalMax[i]; };
     for (int i = 0; symbolic && i < n; ++i) {
       if (!weak(i)) continue;
-      const int j = symbolic->partner[i];
-      const int* at = j < 0 ? nullptr : std::lower_bound(&P.ai[P.ap[i]], &P.ai[P.ap[i + 1]], j);
-      if (!at || at == &P.ai[P.ap[i + 1]] || *at != j ||
-          std::abs(values[P.aiEntry[at - &P.ai[0]]]) < kPairKept * w.offDiagonalMax[i]) {
-        symbolic = nullptr;
+      const Symbolic& kept = *symbolic;
+      const int j = kept.partner[i];
+      bool holds = false;
+      if (j >= 0) {  // its pair, while the pair's entry stays strong
+        const int* at = std::lower_bound(&P.ai[P.ap[i]], &P.ai[P.ap[i + 1]], j);
+        holds = at != &P.ai[P.ap[i + 1]] && *at == j && strong(i, static_cast<int>(at - &P.ai[0]));
+      } else if (P.ap[i + 1] - P.ap[i] == 1 && strong(i, P.ap[i])) {
+        // a slack's row newly weak (its only neighbour: its multiplier, a 2×2 pivot [ε a; a d] with
+        // det ≈ −a²): a front's 2×2 search pairs them where that neighbour is fully summed, in the
+        // row's own front or, the row delayed, in its parent's
+        const int v = kept.nodeOf[i], at = kept.nodeOf[P.ai[P.ap[i]]];
+        holds = at == v || at == kept.parent[v];
       }
+      if (!holds) symbolic = nullptr;
     }
   }
   if (!symbolic) {

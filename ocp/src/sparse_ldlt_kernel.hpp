@@ -25,6 +25,7 @@ struct Symbolic {
   std::shared_ptr<const Pattern> pattern;
   std::uint64_t pairing = 0;         // hash of the pairing it was built for
   std::vector<int> partner;          // the pairing: each paired row's partner, −1 if unpaired
+  std::vector<int> nodeOf;           // per column: the node (front) that eliminates it without delays
   long serial = 0;                   // unique per analysis object in the process
   int nodes = 0;
   std::vector<int> colStart, cols;   // per node: the columns it eliminates (original indices)

@@ -280,6 +280,30 @@ TEST(SparseLdlt, AKeptAnalysisServesDriftingValuesUntilItsPairingFails) {
   EXPECT_EQ(kept.negativeEigenvalues(), in.negative);
 }
 
+// An inequality's slack row (its only neighbour: its multiplier) whose diagonal Σ = z/s collapses, as
+// near an Ipopt solve's end, is paired by a front's 2×2 search with that multiplier: the kept analysis
+// stays (the offline plan's second analysis was one such row), the inertia and solution still right.
+TEST(SparseLdlt, AKeptAnalysisServesASlackRowGrownWeak) {
+  Triplets a = kkt(60, 30, 0.0, 41);
+  a.n += 30;
+  for (int r = 0; r < 30; ++r) a.add(90 + r, 90 + r, 1.0), a.add(90 + r, 60 + r, -1.0);
+  ocp::SparseLdlt kept;
+  kept.analyse(a.n, a.rows, a.cols);
+  ASSERT_TRUE(kept.factorize(a.values, 1e-8));
+  Triplets b = a;
+  for (size_t t = 0; t < b.values.size(); ++t) {
+    if (b.rows[t] == b.cols[t] && b.rows[t] >= 90 && b.rows[t] % 3 == 0) b.values[t] = 1e-12;
+  }
+  const long before = ocp::SparseLdlt::analysesOnThisThread();
+  ASSERT_TRUE(kept.factorize(b.values, 1e-8));
+  EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), before);
+  EXPECT_EQ(kept.negativeEigenvalues(), eigenInertia(b.dense()).negative);
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(b.n, -1.0, 1.0);
+  Eigen::VectorXd y = b.dense() * x;
+  kept.solve(y.data());
+  EXPECT_LT((y - x).norm(), 1e-8 * x.norm());
+}
+
 TEST(SparseLdlt, BadInputIsAnErrorNamingIt) {
   ocp::SparseLdlt ldlt;
   try {
