@@ -300,7 +300,12 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   };
   std::vector<int> savedStart(n, -1), saved;  // per supernode's last column: its structure, sorted
   {
-    std::vector<int> mark(n, -1), stack, stackStart, built;  // (stackStart: one per structure on the stack)
+    // the stack: per open column (its parent not yet reached) its index, then its structure, which
+    // begins at stackStart[c] for the c-th of them
+    std::vector<int> mark(n, -1), stack, stackStart, built;
+    auto structureEnd = [&](int c) {
+      return c + 1 < static_cast<int>(stackStart.size()) ? stackStart[c + 1] - 1 : static_cast<int>(stack.size());
+    };
     auto save = [&](const int* st, int size, int k) {
       savedStart[k] = static_cast<int>(saved.size());
       saved.insert(saved.end(), st, st + size);
@@ -316,18 +321,15 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
       }
       const int firstChild = static_cast<int>(stackStart.size()) - childCount[k];
       for (int c = firstChild; c < static_cast<int>(stackStart.size()); ++c) {
-        const int end = c + 1 < static_cast<int>(stackStart.size()) ? stackStart[c + 1] - 1 : static_cast<int>(stack.size());
-        for (int q = stackStart[c]; q < end; ++q) {
+        for (int q = stackStart[c]; q < structureEnd(c); ++q) {
           const int r = stack[q];
           if (mark[r] != k) mark[r] = k, built.push_back(r);
         }
       }
       count[k] = static_cast<int>(built.size());
-      // the children, on the stack (a child's column is its structure's first entry, kept aside)
-      for (int c = firstChild; c < static_cast<int>(stackStart.size()); ++c) {
-        const int end = c + 1 < static_cast<int>(stackStart.size()) ? stackStart[c + 1] - 1 : static_cast<int>(stack.size());
+      for (int c = firstChild; c < static_cast<int>(stackStart.size()); ++c) {  // the children, merged
         const int col = stack[stackStart[c] - 1];
-        if (!continues(col, k)) save(&stack[stackStart[c]], end - stackStart[c], col);
+        if (!continues(col, k)) save(&stack[stackStart[c]], structureEnd(c) - stackStart[c], col);
       }
       if (firstChild < static_cast<int>(stackStart.size())) {
         stack.resize(stackStart[firstChild] - 1);
@@ -858,8 +860,8 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
         // a slack's row newly weak (its only neighbour: its multiplier, a 2×2 pivot [ε a; a d] with
         // det ≈ −a²): a front's 2×2 search pairs them where that neighbour is fully summed, in the
         // row's own front or, the row delayed, in its parent's
-        const int v = kept.nodeOf[i], at = kept.nodeOf[P.ai[P.ap[i]]];
-        holds = at == v || at == kept.parent[v];
+        const int v = kept.nodeOf[i], multiplier = kept.nodeOf[P.ai[P.ap[i]]];
+        holds = multiplier == v || multiplier == kept.parent[v];
       }
       if (!holds) symbolic = nullptr;
     }

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
       }
       prefaultMb = static_cast<int>(v);
     } else {
-      std::fprintf(stderr, "usage: %s [--scenario NAME] [--variant NAME] [--out DIR]\n(unknown argument '%s'; --help for more)\n", argv[0],
+      std::fprintf(stderr, "usage: %s [--scenario NAME] [--variant NAME] [--out DIR] [--prefault-mb N]\n(unknown argument '%s'; --help for more)\n", argv[0],
                    a.c_str());
       return 2;
     }
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     const IpoptSettings settings = offlineSettings();
     const int nodes = static_cast<int>(profile.duration() / f.config().dt);
     // The plan's heap (about 80 kB per node, the 500-node plan's peak 40 MB) faulted in first: its first
-    // touch, 4 kB per page fault, would otherwise cost about a third of the plan.
+    // touch, 4 kB per page fault, would otherwise be about 40 % of the plan on this VM.
     const std::size_t prefault = prefaultMb >= 0 ? static_cast<std::size_t>(prefaultMb) << 20 : nodes * std::size_t{80} << 10;
     robot::realtime::prefaultHeap(prefault);
     std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(), nodes,
