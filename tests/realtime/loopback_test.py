@@ -178,9 +178,13 @@ def test_the_controller_stops_and_disables_the_board_when_the_link_falls_silent(
         board.proc.send_signal(signal.SIGSTOP)  # the board freezes: no sensor packet arrives any more
         code, summary, log = finish_run(proc, out, timeout=30)
         board.proc.send_signal(signal.SIGCONT)
+        # resumed, the board acts on the queued damping command or times out at its next cycle; stopped
+        # before that cycle (a SIGTERM right after the SIGCONT), it would still report "enabled"
+        left = wait_for_line(board.proc, "enabled -> ", 10)
         b = board.stop()
     finally:
         board.kill()
+    assert left, "the board never left 'enabled' after it resumed:\n" + "".join(board.proc.lines)
     assert code == 1, log
     assert not summary["completed"]
     assert summary["error"].startswith("link lost: no valid sensor packet"), summary["error"]
