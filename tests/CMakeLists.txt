@@ -46,9 +46,9 @@ foreach(tool solo12_walk solo12_experiment solo12_offline_trajectory solo12_mode
   add_test(NAME tools.${tool}.Help COMMAND bash -c "out=$($<TARGET_FILE:${tool}> --help) && grep -q '^usage: ' <<< \"$out\"")
 endforeach()
 
-# a bad heap prefault is an error naming the value
+# a bad heap prefault is an error naming the value (before any planning)
 add_test(NAME tools.solo12_offline_trajectory.RejectsABadPrefault
-         COMMAND bash -c "out=$($<TARGET_FILE:solo12_offline_trajectory> --prefault-mb 12x 2>&1); test $? -eq 2 && grep -q \"prefault-mb '12x'\" <<< \"$out\"")
+         COMMAND bash -c "out=$($<TARGET_FILE:solo12_offline_trajectory> --prefault-mb 12x 2>&1); test $? -eq 1 && grep -q \"^error: --prefault-mb '12x' is not a number\" <<< \"$out\" && ! grep -q planning <<< \"$out\" && out=$($<TARGET_FILE:solo12_offline_trajectory> --prefault-mb 2.5 2>&1); test $? -eq 1 && grep -q '^error: --prefault-mb 2.5: must be a whole number' <<< \"$out\"")
 
 # Every tool that solves with Ipopt: Ipopt's task timers are ours (ocp/src/ipopt_timers.cpp), exported by
 # the executable, where libipopt's calls bind; and (not in sanitizer builds) it allocates through tcmalloc

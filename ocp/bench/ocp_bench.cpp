@@ -410,6 +410,8 @@ void BM_KktFirstFactorSolve(benchmark::State& st) {
   const KktMatrix& kkt = st.range(0) == 0 ? footstepKkt() : offlineKkt();
   std::vector<double> rhs(kkt.n);
   const long before = SparseLdlt::analysesOnThisThread();
+  long factorReals = 0;
+  int fronts = 0;
   for (auto _ : st) {
     SparseLdlt::forgetAnalysesOnThisThread();
     SparseLdlt ldlt;
@@ -418,14 +420,12 @@ void BM_KktFirstFactorSolve(benchmark::State& st) {
     for (int i = 0; i < kkt.n; ++i) rhs[i] = std::sin(1.0 + i);
     ldlt.solve(rhs.data());
     benchmark::DoNotOptimize(rhs.data());
+    factorReals = ldlt.factorEntries(), fronts = ldlt.fronts();
   }
   st.counters["analyses"] =
       benchmark::Counter(static_cast<double>(SparseLdlt::analysesOnThisThread() - before), benchmark::Counter::kAvgIterations);
-  SparseLdlt ldlt;
-  ldlt.analyse(kkt.n, kkt.rows, kkt.cols);
-  ldlt.factorize(kkt.values, 1e-8);
-  st.counters["factor_reals"] = static_cast<double>(ldlt.factorEntries());
-  st.counters["fronts"] = ldlt.fronts();
+  st.counters["factor_reals"] = static_cast<double>(factorReals);
+  st.counters["fronts"] = fronts;
   st.counters["n"] = kkt.n;
   st.counters["nonzeros"] = static_cast<double>(kkt.values.size());
   st.SetLabel(st.range(0) == 0 ? "footstep MPC" : "offline plan, 500 nodes");

@@ -856,7 +856,7 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
       if (j >= 0) {  // its pair, while the pair's entry stays strong
         const int* at = std::lower_bound(&P.ai[P.ap[i]], &P.ai[P.ap[i + 1]], j);
         holds = at != &P.ai[P.ap[i + 1]] && *at == j && strong(i, static_cast<int>(at - &P.ai[0]));
-      } else if (P.ap[i + 1] - P.ap[i] == 1 && strong(i, P.ap[i])) {
+      } else if (P.ap[i + 1] - P.ap[i] == 1) {  // (a weak row's only entry is its largest: strong)
         // a slack's row newly weak (its only neighbour: its multiplier, a 2×2 pivot [ε a; a d] with
         // det ≈ −a²): a front's 2×2 search pairs them where that neighbour is fully summed, in the
         // row's own front or, the row delayed, in its parent's

@@ -1,18 +1,18 @@
 // Plans a whole scenario once with the hard-constraint NLP and writes it as a trajectory file.
 //   solo12_offline_trajectory [--scenario forward|s-curve|stand] [--variant footsteps|nonlinear|linear]
 //                             [--out DIR] [--prefault-mb N]
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <string>
 
 #include "ocp/offline.hpp"
+#include "robot/config.hpp"
 #include "robot/realtime.hpp"
 #include "robot/robot.hpp"
 
 int main(int argc, char** argv) {
-  std::string scenario = "forward", variant = "footsteps", out;
-  int prefaultMb = -1;  // (−1: by the number of nodes)
+  std::string scenario = "forward", variant = "footsteps", out, prefaultMb;  // (prefault: by the nodes if empty)
   std::string command;
   for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
   for (int i = 1; i < argc; ++i) {
@@ -28,16 +28,8 @@ int main(int argc, char** argv) {
                   argv[0]);
       return 0;
     }
-    if ((a == "--scenario" || a == "--variant" || a == "--out") && i + 1 < argc) {
-      (a == "--scenario" ? scenario : a == "--variant" ? variant : out) = argv[++i];
-    } else if (a == "--prefault-mb" && i + 1 < argc) {
-      char* end = nullptr;
-      const long v = std::strtol(argv[++i], &end, 10);
-      if (*end != '\0' || end == argv[i] || v < 0 || v > 65536) {
-        std::fprintf(stderr, "error: --prefault-mb '%s' is not a whole number of MB in [0, 65536]\n", argv[i]);
-        return 2;
-      }
-      prefaultMb = static_cast<int>(v);
+    if ((a == "--scenario" || a == "--variant" || a == "--out" || a == "--prefault-mb") && i + 1 < argc) {
+      (a == "--scenario" ? scenario : a == "--variant" ? variant : a == "--out" ? out : prefaultMb) = argv[++i];
     } else {
       std::fprintf(stderr, "usage: %s [--scenario NAME] [--variant NAME] [--out DIR] [--prefault-mb N]\n(unknown argument '%s'; --help for more)\n", argv[0],
                    a.c_str());
@@ -55,7 +47,14 @@ int main(int argc, char** argv) {
     const int nodes = static_cast<int>(profile.duration() / f.config().dt);
     // The plan's heap (about 80 kB per node, the 500-node plan's peak 40 MB) faulted in first: its first
     // touch, 4 kB per page fault, would otherwise be about 40 % of the plan on this VM.
-    const std::size_t prefault = prefaultMb >= 0 ? static_cast<std::size_t>(prefaultMb) << 20 : nodes * std::size_t{80} << 10;
+    std::size_t prefault = nodes * std::size_t{80} << 10;
+    if (!prefaultMb.empty()) {
+      const double mb = robot::config::commandLineNumber("--prefault-mb", prefaultMb);
+      if (!(mb >= 0.0 && mb <= 65536.0 && mb == std::floor(mb))) {
+        throw robot::config::ConfigError("--prefault-mb " + prefaultMb + ": must be a whole number of MB in [0, 65536]");
+      }
+      prefault = static_cast<std::size_t>(mb) << 20;
+    }
     robot::realtime::prefaultHeap(prefault);
     std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(), nodes,
                 variant.c_str());
