@@ -42,10 +42,13 @@ target_compile_options(solo_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# The data (the URDF, the configs) is read from the source tree while it is there, else from the
-# installed copy (robot::solo12::dataDirectory()).
+# The data (the URDF, the configs): an installed tool reads share/solo12 beside its bin/, a build-tree one
+# the source tree (robot::solo12::dataDirectory()).
 include(GNUInstallDirs)
 set(SOLO_INSTALL_DATA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/solo12)
+file(RELATIVE_PATH SOLO_INSTALL_RELATIVE_DATA_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${SOLO_INSTALL_DATA_DIR})
+
+include(cmake/SoloLayer.cmake)
 
 add_subdirectory(robot)
 add_subdirectory(sim)
@@ -57,13 +60,14 @@ if(SOLO_BUILD_PYTHON)
 endif()
 
 # `cmake --install build --prefix P`: the libraries, headers, tools and data, and P/lib/cmake/solo12 with
-# the exported targets solo::robot, solo::sim, solo::ocp, solo::wbc, solo::experiments.
-install(TARGETS robot sim ocp wbc experiments solo_bullet EXPORT solo12Targets
+# the exported targets solo::config, solo::robot, solo::link, solo::realtime, solo::sim, solo::ocp,
+# solo::wbc, solo::experiments.
+install(TARGETS config robot link realtime sim ocp wbc experiments solo_bullet EXPORT solo12Targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS solo12_walk solo12_experiment solo12_offline_trajectory solo12_model_summary solo12_run
                 solo12_board_emulator
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(layer robot sim ocp wbc experiments)
+foreach(layer robot robot/config robot/link robot/realtime sim ocp wbc experiments)
   install(DIRECTORY ${layer}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY ${layer}/configs DESTINATION ${CMAKE_INSTALL_DATADIR}/solo12/${layer} OPTIONAL)
 endforeach()

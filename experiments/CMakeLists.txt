@@ -14,21 +14,12 @@ add_custom_command(OUTPUT ${SOLO_VIEWER_BUNDLE}
 add_custom_target(viewer_bundle ALL DEPENDS ${SOLO_VIEWER_BUNDLE})
 install(FILES ${SOLO_VIEWER_BUNDLE} DESTINATION ${CMAKE_INSTALL_DATADIR}/solo12/viewer)
 
-add_library(experiments
-  src/replay.cpp
-  src/plot.cpp
-  src/walk.cpp
-  src/sweep.cpp
-  src/merge.cpp
-  src/run_folder.cpp
-  src/hardware.cpp)
-target_include_directories(experiments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(experiments PUBLIC solo::wbc solo::sim PRIVATE $<BUILD_INTERFACE:solo_warnings>)
-target_compile_definitions(experiments PUBLIC $<BUILD_INTERFACE:SOLO_EXPERIMENTS_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs">
-                                       PRIVATE SOLO_VERSION="${PROJECT_VERSION}" SOLO_VIEWER_BUNDLE="${SOLO_VIEWER_BUNDLE}")
+solo_add_layer(experiments
+  SOURCES src/replay.cpp src/plot.cpp src/run_loop.cpp src/observers.cpp src/walk.cpp src/sweep.cpp src/merge.cpp
+          src/run_folder.cpp src/hardware.cpp
+  PUBLIC solo::wbc solo::sim solo::link solo::realtime)
+target_compile_definitions(experiments PRIVATE SOLO_VERSION="${PROJECT_VERSION}" SOLO_VIEWER_BUNDLE="${SOLO_VIEWER_BUNDLE}")
 add_dependencies(experiments viewer_bundle)
-add_library(solo::experiments ALIAS experiments)
 
 add_executable(solo12_walk tools/walk.cpp)
 target_link_libraries(solo12_walk PRIVATE solo::experiments solo_warnings solo_allocator)

@@ -1,5 +1,5 @@
 # sim: the Bullet simulation of the Solo-12 (a robot::RobotInterface) and the SUNDIALS centroidal plant.
-# Depends on robot only (and Bullet, SUNDIALS, kept private).
+# Depends on robot (and link: the board emulator speaks the wire protocol); Bullet and SUNDIALS kept private.
 find_package(Bullet CONFIG REQUIRED CONFIGS BulletConfig-float64.cmake)
 find_package(SUNDIALS 6.4 REQUIRED)
 
@@ -10,18 +10,10 @@ target_link_libraries(solo_bullet INTERFACE BulletDynamics-float64 BulletCollisi
 target_link_directories(solo_bullet INTERFACE ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
 target_compile_definitions(solo_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 
-add_library(sim
-  src/bullet_simulation.cpp
-  src/board_emulator.cpp
-  src/centroidal_plant.cpp)
-add_library(solo::sim ALIAS sim)
-target_include_directories(sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sim
-  PUBLIC solo::robot
-  PRIVATE solo_bullet SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
-          $<BUILD_INTERFACE:solo_warnings>)
-target_compile_definitions(sim PUBLIC $<BUILD_INTERFACE:SOLO_SIM_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs">)
+solo_add_layer(sim
+  SOURCES src/bullet_simulation.cpp src/board_emulator.cpp src/centroidal_plant.cpp
+  PUBLIC solo::robot solo::link
+  PRIVATE solo_bullet SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 
 add_executable(solo12_board_emulator tools/board_emulator.cpp)
-target_link_libraries(solo12_board_emulator PRIVATE sim $<BUILD_INTERFACE:solo_warnings> solo_allocator)
+target_link_libraries(solo12_board_emulator PRIVATE sim solo::realtime solo_warnings solo_allocator)

@@ -15,9 +15,9 @@ namespace {
 void BM_ClosedLoop(benchmark::State& st, const char* solver, const char* ipoptStart) {
   static const robot::Model model = robot::solo12::loadModel();
   wbc::ControllerConfig config;
-  config.variant = "footsteps";
-  config.solver = solver;
-  config.ipoptStart = ipoptStart;
+  config.variant = ocp::Variant::Footsteps;
+  config.solver = robot::config::fromName<wbc::Solver>(solver, "solver");
+  config.ipoptStart = robot::config::fromName<wbc::IpoptStart>(ipoptStart, "ipopt_start");
   double simulated = 0.0, wall = 0.0;
   for (auto _ : st) {
     st.PauseTiming();

@@ -88,7 +88,7 @@ void BM_Loopback(benchmark::State& st, const char* solver) {
   for (auto _ : st) {
     EmulatorProcess board;
     experiments::RunConfig config;
-    config.controller.solver = solver;
+    config.controller.solver = robot::config::fromName<wbc::Solver>(solver, "solver");
     config.duration = 3.0;
     config.link.boardPort = board.port();
     const std::string out = (std::filesystem::temp_directory_path() / "solo12-realtime-bench").string();

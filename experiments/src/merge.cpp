@@ -55,7 +55,7 @@ struct RunInfo {
   bool ok = false;
 };
 
-std::string label(const RunInfo& r) { return r.config.controller.variant + "-" + r.config.controller.solver; }
+std::string label(const RunInfo& r) { return std::string(robot::config::name(r.config.controller.variant)) + "-" + robot::config::name(r.config.controller.solver); }
 
 // Every `stride`-th sample of x (for figures of whole runs).
 std::vector<double> every(const std::vector<double>& x, std::size_t stride) {
@@ -67,7 +67,7 @@ std::vector<double> every(const std::vector<double>& x, std::size_t stride) {
 void reproductionFigures(const std::vector<RunInfo>& runs, const std::string& out) {
   std::map<std::string, std::vector<const RunInfo*>> groups;  // by scenario and solver
   for (const RunInfo& r : runs) {
-    if (r.ok) groups[r.config.scenario + "-" + r.config.controller.solver].push_back(&r);
+    if (r.ok) groups[r.config.scenario + "-" + robot::config::name(r.config.controller.solver)].push_back(&r);
   }
   const char* names[3] = {"forward velocity (m/s)", "lateral velocity (m/s)", "yaw rate (rad/s)"};
   const char* cols[3] = {"vx", "vy", "wz"};
@@ -163,12 +163,12 @@ void compensationFigures(const std::vector<RunInfo>& runs, const std::string& ou
       auto d = readTimeseries(r.dir + "/timeseries.csv", {"walk_t", "vx", "roll", "pitch", "ref_vx"}, 10);
       if (i == 0) fig.panel(0).series.push_back({"reference", "#d62728", d["walk_t"], d["ref_vx"], true});
       const bool on = r.config.controller.wbc.compensation;
-      const std::string name = std::string(on ? "f_comp, " : "no f_comp, ") + r.config.controller.mpcState;
+      const std::string name = std::string(on ? "f_comp, " : "no f_comp, ") + robot::config::name(r.config.controller.mpcState);
       for (int p = 0; p < 3; ++p) fig.panel(p).series.push_back({name, kColors[i % 8], d["walk_t"], d[cols[p]]});
       if (!on) continue;
       std::vector<double> moment, rate;
       rollMomentAndRate(r, moment, rate);
-      SvgFigure::Series points{ik + ", " + r.config.controller.mpcState, kColors[c++ % 8], {}, {}};
+      SvgFigure::Series points{ik + ", " + robot::config::name(r.config.controller.mpcState), kColors[c++ % 8], {}, {}};
       points.markers = true;
       SvgFigure::Series cumulative{points.label, points.color, {}, {}};
       double w = 0.0;
@@ -201,7 +201,7 @@ void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out) {
     for (const RunInfo& r : runs) {
       if (!r.ok || !r.summary.count(key)) continue;
       const double v = std::atof(r.summary.at(key).c_str());
-      if (r.config.controller.solver == "ipopt") hard = v;
+      if (r.config.controller.solver == wbc::Solver::Ipopt) hard = v;
       else ddp.emplace_back(std::log10(r.config.controller.ocp.frictionWeight / 10.0), v);
     }
     std::sort(ddp.begin(), ddp.end());
@@ -643,13 +643,13 @@ void mergeSweep(const Sweep& sweep, const std::string& outDir) {
     }
     Row row = {{"id", run.id},
                {"scenario", info.config.scenario},
-               {"variant", info.config.controller.variant},
-               {"solver", info.config.controller.solver},
+               {"variant", robot::config::name(info.config.controller.variant)},
+               {"solver", robot::config::name(info.config.controller.solver)},
                {"friction_weight", number(info.config.controller.ocp.frictionWeight)},
                {"compensation", info.config.controller.wbc.compensation ? "true" : "false"},
                {"ik", info.config.controller.wbc.ik},
-               {"mpc_state", info.config.controller.mpcState},
-               {"heuristic", info.config.controller.ocp.heuristic},
+               {"mpc_state", robot::config::name(info.config.controller.mpcState)},
+               {"heuristic", robot::config::name(info.config.controller.ocp.heuristic)},
                {"push_impulse", impulse},
                {"push_direction", direction},
                {"push_time", time}};

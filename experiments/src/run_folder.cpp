@@ -59,4 +59,45 @@ void writeMpcLog(const std::vector<wbc::MpcRecord>& log, const std::string& path
   }
 }
 
+SolveStats solveStats(const std::vector<wbc::MpcRecord>& log) {
+  SolveStats s;
+  std::vector<double> wall, model;
+  for (const wbc::MpcRecord& m : log) {
+    if (!m.injected) wall.push_back(m.primarySeconds), model.push_back(m.primaryModelSeconds);
+    if (m.source == wbc::PlanSource::Primary) {
+      s.plannedFriction = std::max(s.plannedFriction, m.frictionViolation);
+      s.plannedKinematic = std::max(s.plannedKinematic, m.kinematicViolation);
+    }
+  }
+  s.median = percentile(wall, 0.5), s.p99 = percentile(wall, 0.99);
+  s.max = wall.empty() ? 0.0 : *std::max_element(wall.begin(), wall.end());
+  s.modelMedian = percentile(model, 0.5), s.modelP99 = percentile(model, 0.99);
+  return s;
+}
+
+std::string trackingJson(const std::array<ComponentTracking, 3>& tracking) {
+  std::string json = "{";
+  const char* names[3] = {"vx", "vy", "wz"};
+  for (int c = 0; c < 3; ++c) {
+    const ComponentTracking& t = tracking[c];
+    char item[256];
+    std::snprintf(item, sizeof item,
+                  "%s\"%s\": {\"commanded\": %s, \"peak\": %.4f, \"hold_phase_s\": [%.3f, %.3f], \"rms_hold\": %.5f, "
+                  "\"rms_walk\": %.5f}",
+                  c ? ", " : "", names[c], t.commanded ? "true" : "false", t.peak, t.holdStart, t.holdEnd, t.rmsHold, t.rmsWalk);
+    json += item;
+  }
+  return json + "}";
+}
+
+std::string fallbacksJson(const wbc::ControllerStats& st) {
+  char json[512];
+  std::snprintf(json, sizeof json,
+                "{\"primary_failures\": %d, \"late\": %d, \"injected\": %d, \"injected_backup\": %d, \"ddp\": %d, "
+                "\"shifted\": %d, \"exhausted\": %d, \"skipped\": %d, \"first_plan_ticks\": %d}",
+                st.primaryFailures, st.lateSolves, st.injectedFaults, st.injectedBackupFaults, st.ddpFallbacks,
+                st.shiftedFallbacks, st.planExhausted, st.skippedUpdates, st.firstPlanTicks);
+  return json;
+}
+
 }  // namespace experiments::detail

@@ -15,6 +15,8 @@
 
 #include "experiments/plot.hpp"
 #include "experiments/replay.hpp"
+#include "experiments/run_loop.hpp"
+#include "observers.hpp"
 #include "run_folder.hpp"
 #include "ocp/offline.hpp"
 #include "robot/estimator.hpp"
@@ -23,10 +25,13 @@
 
 namespace experiments {
 
+using detail::fallbacksJson;
 using detail::File;
-using detail::headingVelocity;
 using detail::percentile;
 using detail::quote;
+using detail::solveStats;
+using detail::SolveStats;
+using detail::trackingJson;
 using detail::writeMetadata;
 using detail::writeMpcLog;
 using robot::Matrix3;
@@ -61,13 +66,16 @@ void WalkConfig::validate() const {
           "forward, s-curve, stand, turn, custom or offline");
   require(isNamed(offlineScenario), "offline_scenario", offlineScenario, "forward, s-curve, stand or turn");
   validateScenario(scenario == "offline" ? offlineScenario : scenario, knots, timeScale);
+  require(offlinePlan.empty() || scenario == "offline", "offline_plan", offlinePlan, "empty unless scenario: offline");
+  require(offlinePlan.empty() || std::filesystem::is_regular_file(offlinePlan), "offline_plan", offlinePlan,
+          "an existing trajectory.csv (written by solo12_offline_trajectory)");
   require(duration >= 0.0 && duration <= 3600.0, "duration", duration, "in [0, 3600] s");
   const ocp::VelocityProfile reference = profile();
   controller.validate();
   sim.validate();
-  if (controller.gait == "static") {
+  if (controller.gait == ocp::GaitType::Static) {
     for (const auto& k : reference.knots()) {
-      require(k.vx == 0.0 && k.vy == 0.0 && k.wz == 0.0, "controller.gait", controller.gait,
+      require(k.vx == 0.0 && k.vy == 0.0 && k.wz == 0.0, "controller.gait", "static",
               "trot or walk for a moving reference ('static' keeps every foot down: standing only)");
     }
   }
@@ -81,64 +89,20 @@ ocp::VelocityProfile WalkConfig::profile() const {
 
 namespace {
 
-double component(const ocp::VelocityProfile::Knot& k, int c) { return c == 0 ? k.vx : c == 1 ? k.vy : k.wz; }
+using detail::BaseMotion;
 
-// Component c of the reference: commanded or not, its peak, and its hold phase (see ComponentTracking).
-ComponentTracking holdPhase(const ocp::VelocityProfile& p, int c, double end) {
-  const auto& k = p.knots();
-  ComponentTracking t;
-  for (const auto& knot : k) {
-    if (std::abs(component(knot, c)) > std::abs(t.peak)) t.peak = component(knot, c);
-  }
-  t.commanded = std::abs(t.peak) > 1e-9;
-  t.holdEnd = end;
-  if (!t.commanded) return t;
-  const double peak = std::abs(t.peak);
-  double best = -1.0;
-  for (std::size_t i = 0; i < k.size(); ++i) {
-    const double v = component(k[i], c);
-    if (std::abs(std::abs(v) - peak) > 1e-9) continue;
-    std::size_t j = i;
-    while (j + 1 < k.size() && std::abs(component(k[j + 1], c) - v) < 1e-9) ++j;
-    const double t1 = std::min(end, j + 1 == k.size() ? end : k[j].t);
-    if (t1 - k[i].t > best) best = t1 - k[i].t, t.holdStart = k[i].t, t.holdEnd = t1;
-    i = j;
-  }
-  return t;
-}
+/// Figures are drawn from every this many ticks of walking (10 ms at 1 kHz).
+constexpr long kFigureStride = 10;
+/// The replay page's frame spacing (s).
+constexpr double kReplayFrameSeconds = 0.02;
 
-std::string describeCommand(const std::array<ComponentTracking, 3>& tracking) {
-  const char* names[3] = {"v_x", "v_y", "w_z"};
-  const char* units[3] = {"m/s", "m/s", "rad/s"};
-  std::string text;
-  for (int c = 0; c < 3; ++c) {
-    if (!tracking[c].commanded) continue;
-    char item[64];
-    std::snprintf(item, sizeof item, "%s%s up to %+.2f %s", text.empty() ? "" : ", ", names[c], tracking[c].peak, units[c]);
-    text += item;
-  }
-  return text.empty() ? "standing still" : text;
-}
-
-void writeSummary(const WalkSummary& s, const std::string& path, const std::string& command, const std::string& error) {
+void writeSummary(const WalkSummary& s, const std::string& path, const std::string& command, const std::string& error,
+                  const char* velocitySource) {
   File f(path);
   const auto q = quote;
-  const auto& st = s.stats;
-  std::string tracking = "{";
-  const char* names[3] = {"vx", "vy", "wz"};
-  for (int c = 0; c < 3; ++c) {
-    const ComponentTracking& t = s.tracking[c];
-    char item[256];
-    std::snprintf(item, sizeof item,
-                  "%s\"%s\": {\"commanded\": %s, \"peak\": %.4f, \"hold_phase_s\": [%.3f, %.3f], \"rms_hold\": %.5f, "
-                  "\"rms_walk\": %.5f}",
-                  c ? ", " : "", names[c], t.commanded ? "true" : "false", t.peak, t.holdStart, t.holdEnd, t.rmsHold, t.rmsWalk);
-    tracking += item;
-  }
-  tracking += "}";
   std::fprintf(f.get(),
-               "{\n  \"mpc\": %s,\n  \"command\": %s,\n  \"error\": %s,\n  \"commanded\": %s,\n  \"tracking\": %s,\n"
-               "  \"fell\": %s,\n  \"damping_reason\": %s,\n"
+               "{\n  \"mpc\": %s,\n  \"command\": %s,\n  \"error\": %s,\n  \"commanded\": %s,\n  \"velocity_source\": %s,\n"
+               "  \"tracking\": %s,\n  \"fell\": %s,\n  \"damping_reason\": %s,\n"
                "  \"walked_s\": %.4f,\n  \"distance_m\": %.4f,\n  \"hold_phase_s\": [%.3f, %.3f],\n"
                "  \"rms_forward_mps\": %.5f,\n  \"rms_lateral_mps\": %.5f,\n  \"rms_yaw_rate_radps\": %.5f,\n"
                "  \"oscillation_forward_mps\": %.5f,\n  \"oscillation_roll_rad\": %.5f,\n  \"oscillation_pitch_rad\": %.5f,\n"
@@ -148,32 +112,221 @@ void writeSummary(const WalkSummary& s, const std::string& path, const std::stri
                "  \"solve_s\": {\"median\": %.6f, \"p99\": %.6f, \"max\": %.6f},\n"
                "  \"solve_model_s\": {\"median\": %.6f, \"p99\": %.6f},\n"
                "  \"plan_deviation_m\": %.4f,\n  \"plan_deviation_end_m\": %.4f,\n  \"wall_s\": %.3f,\n  \"real_time_factor\": %.3f,\n"
-               "  \"mpc_updates\": %d,\n  \"fallbacks\": {\"primary_failures\": %d, \"late\": %d, \"injected\": %d, \"injected_backup\": %d, "
-               "\"ddp\": %d, \"shifted\": %d, \"exhausted\": %d, \"skipped\": %d},\n  \"qp_failures\": %d\n}\n",
+               "  \"mpc_updates\": %d,\n  \"fallbacks\": %s,\n  \"qp_failures\": %d\n}\n",
                q(s.mpc).c_str(), q(command).c_str(), error.empty() ? "null" : q(error).c_str(), q(s.commanded).c_str(),
-               tracking.c_str(), s.fell ? "true" : "false",
+               q(velocitySource).c_str(), trackingJson(s.tracking).c_str(), s.fell ? "true" : "false",
                q(s.dampingReason).c_str(), s.walkedSeconds, s.distance, s.holdStart, s.holdEnd, s.rmsForward,
                s.rmsLateral, s.rmsYawRate, s.oscillationForward, s.oscillationRoll, s.oscillationPitch, s.minHeight,
                s.peakTorque, s.torqueP99, s.peakFeedForward, s.slipPerStep, s.frictionViolation, s.plannedFrictionViolation,
-               s.plannedKinematicViolation, s.kinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.solveModelMedian, s.solveModelP99, s.planDeviation, s.planDeviationEnd, s.wallSeconds, s.realTimeFactor,
-               st.mpcUpdates, st.primaryFailures, st.lateSolves, st.injectedFaults, st.injectedBackupFaults, st.ddpFallbacks, st.shiftedFallbacks,
-               st.planExhausted, st.skippedUpdates, st.qpFailures);
+               s.plannedKinematicViolation, s.kinematicViolation, s.solveMedian, s.solveP99, s.solveMax, s.solveModelMedian,
+               s.solveModelP99, s.planDeviation, s.planDeviationEnd, s.wallSeconds, s.realTimeFactor, s.stats.mpcUpdates,
+               fallbacksJson(s.stats).c_str(), s.stats.qpFailures);
 }
 
-const char* kLegs[4] = {"FL", "FR", "HL", "HR"};
+/// What only a simulation measures, from Bullet's ground truth while walking: the applied torques, the
+/// friction and kinematic limits on the applied foot forces and positions (the MPC's μ; the OCP's
+/// shoulders about the MPC's state point, the base-fixed nominal CoM, the feet at the OCP's foothold
+/// height), the feet's slip per stance phase (the contact point a foot radius below the sphere's
+/// centre), the planned and actual footholds at each touchdown, and the commanded feed-forward peak.
+class ContactMetrics : public TickObserver {
+ public:
+  ContactMetrics(const robot::Model& model, const wbc::ControllerConfig& c, ReplayRecorder& replay)
+      : model_(model),
+        truth_(model),
+        feet_(robot::solo12::footFrameIds(model)),
+        geometry_(c.ocp, ocp::RobotConstants::fromModel(model, robot::solo12::qInit()), ocp::Variant::Nonlinear),
+        state_(ocp::StateVector::Zero(geometry_.nx())),
+        mu_(c.ocp.mu),
+        dLim_(c.ocp.kinematicLimit),
+        footholdHeight_(c.ocp.footholdHeight),
+        replay_(replay) {}
 
-void writeHeader(std::FILE* f) {
-  std::fprintf(f, "t,walk_t,mode,ref_vx,ref_vy,ref_wz,est_vx,est_vy,est_wz,vx,vy,wz,x,y,z,roll,pitch,yaw,plan_age,qp");
-  for (const char* leg : kLegs) std::fprintf(f, ",contact_%s", leg);
-  for (const char* what : {"f_mpc", "f_wbc", "f_comp", "f_sim", "foot", "foot_target"}) {
-    for (const char* leg : kLegs) {
-      for (const char* axis : {"x", "y", "z"}) std::fprintf(f, ",%s_%s_%s", what, leg, axis);
+  bool onTick(const Tick& tick) override {
+    const wbc::TickRecord& r = *tick.record;
+    if (r.walkTime < 0.0) return true;
+    const sim::GroundTruth& gt = *tick.truth;
+    if (r.mode == wbc::Mode::Walk) peakFeedForward_ = std::max(peakFeedForward_, r.command.tau.cwiseAbs().maxCoeff());
+    peakTorque_ = std::max(peakTorque_, gt.torques.cwiseAbs().maxCoeff());
+    tickTorque_.push_back(gt.torques.cwiseAbs().maxCoeff());
+    for (int i = 0; i < 4; ++i) {
+      const Vector3& fi = gt.footForces[i];
+      if (fi.z() <= 0.0) continue;
+      friction_ = std::max({friction_, std::abs(fi.x()) - mu_ * fi.z(), std::abs(fi.y()) - mu_ * fi.z()});
     }
+    const BaseMotion m = BaseMotion::of(tick, true);
+    const Matrix3 R = Eigen::Quaterniond(gt.q[6], gt.q[3], gt.q[4], gt.q[5]).toRotationMatrix();
+    robot::forwardKinematics(model_, truth_, gt.q, gt.v);
+    state_.head<3>() = m.position + R * geometry_.robot().comInBase;
+    state_[5] = m.rpy.z();
+    for (int i = 0; i < 4; ++i) {
+      if (gt.footContact[i]) {
+        Vector3 foot = truth_.oMf[feet_[i]].p;
+        foot.z() = footholdHeight_;
+        kinematic_ = std::max(kinematic_, (geometry_.shoulder(i, state_) - foot).squaredNorm() - dLim_ * dLim_);
+        const robot::Motion v = robot::frameVelocity(model_, truth_, feet_[i], robot::ReferenceFrame::LOCAL_WORLD_ALIGNED);
+        const Vector3 contactPoint = v.v + v.w.cross(Vector3(0, 0, -robot::solo12::kFootRadius));
+        slip_ += contactPoint.head<2>().norm() * tick.dt;
+        if (!wasInContact_[i]) ++stancePhases_;
+      }
+      wasInContact_[i] = gt.footContact[i];
+    }
+    // a touchdown of the plan: its target of the tick before, where the foot is in Bullet
+    for (int i = 0; i < 4; ++i) {
+      if (r.contacts[i] && !lastContacts_[i] && std::isfinite(lastTargets_[i].x())) {
+        const Vector3& foot = truth_.oMf[feet_[i]].p;
+        plannedX.push_back(lastTargets_[i].x()), plannedY.push_back(lastTargets_[i].y());
+        actualX.push_back(foot.x()), actualY.push_back(foot.y());
+        replay_.addFoothold(lastTargets_[i], foot);
+      }
+    }
+    lastContacts_ = r.contacts, lastTargets_ = r.feetTarget;
+    return true;
   }
-  for (const char* what : {"q", "q_cmd", "tau", "tau_ff"}) {
-    for (int j = 0; j < 12; ++j) std::fprintf(f, ",%s_%d", what, j);
+
+  void finish(WalkSummary& s) const {
+    s.peakFeedForward = peakFeedForward_, s.peakTorque = peakTorque_;
+    s.torqueP99 = percentile(tickTorque_, 0.99);
+    s.frictionViolation = friction_, s.kinematicViolation = kinematic_;
+    s.slipPerStep = stancePhases_ > 0 ? slip_ / stancePhases_ : 0.0;
   }
-  std::fprintf(f, "\n");
+
+  std::vector<double> plannedX, plannedY, actualX, actualY;  ///< the footholds at each touchdown (top view)
+
+ private:
+  const robot::Model& model_;
+  robot::Data truth_;
+  std::array<int, 4> feet_;
+  ocp::CentroidalFormulation geometry_;
+  ocp::StateVector state_;
+  double mu_, dLim_, footholdHeight_;
+  ReplayRecorder& replay_;
+  double peakFeedForward_ = 0.0, peakTorque_ = 0.0, friction_ = 0.0, kinematic_ = 0.0, slip_ = 0.0;
+  std::vector<double> tickTorque_;
+  int stancePhases_ = 0;
+  std::array<bool, 4> wasInContact_{};
+  ocp::Contacts lastContacts_{};
+  ocp::FootVectors lastTargets_ = ocp::constantFeet(NAN);
+};
+
+/// The offline plan's CoM path against the base's displacement from where walking started: the largest
+/// and the final horizontal distance (m).
+class PlanDeviation : public TickObserver {
+ public:
+  PlanDeviation(std::vector<Vector3> planned, double dt) : planned(std::move(planned)), dt_(dt) {}
+  bool onTick(const Tick& tick) override {
+    if (planned.empty() || tick.record->walkTime < 0.0) return true;
+    const Vector3 position = tick.truth->q.head<3>();
+    const std::size_t node =
+        std::min(planned.size() - 1, static_cast<std::size_t>(std::lround(tick.record->walkTime / dt_)));
+    if (start.hasNaN()) start = position;
+    const double d = ((position - start) - (planned[node] - planned[0])).head<2>().norm();
+    largest = std::max(largest, d), last = d;
+    return true;
+  }
+  std::vector<Vector3> planned;  ///< the plan's CoM position per node
+  Vector3 start = Vector3::Constant(NAN);
+  double largest = 0.0, last = 0.0;
+
+ private:
+  double dt_;
+};
+
+/// The decimated series of the figures (velocities.svg, top_view.svg) while walking, and the replay's frames.
+class FigureSeries : public TickObserver {
+ public:
+  explicit FigureSeries(ReplayRecorder& replay) : replay_(replay) {}
+  bool onTick(const Tick& tick) override {
+    const wbc::TickRecord& r = *tick.record;
+    const long replayStride = std::max(1L, std::lround(replay_.frameSeconds() / tick.dt));
+    if (tick.index % replayStride == 0) {
+      replay_.addFrame(r.time, r.walkTime, tick.truth->q, tick.truth->footForces, {r.reference.vx, r.reference.vy, r.reference.wz});
+    }
+    if (r.walkTime < 0.0 || tick.index % kFigureStride != 0) return true;
+    const BaseMotion m = BaseMotion::of(tick, true);
+    for (int i = 0; i < 4; ++i) stance[i].push_back(r.contacts[i] ? 3.0 - i : NAN);
+    t.push_back(r.walkTime), vx.push_back(m.velocity.x()), vy.push_back(m.velocity.y()), wz.push_back(m.velocity.z());
+    rvx.push_back(r.reference.vx), rvy.push_back(r.reference.vy), rwz.push_back(r.reference.wz);
+    px.push_back(m.position.x()), py.push_back(m.position.y());
+    return true;
+  }
+  std::vector<double> t, vx, vy, wz, rvx, rvy, rwz, px, py;
+  std::array<std::vector<double>, 4> stance;  ///< the contact sequence (NaN: in swing)
+
+ private:
+  ReplayRecorder& replay_;
+};
+
+/// The simulation as the loop's target.
+class Simulated : public RunTarget {
+ public:
+  explicit Simulated(sim::BulletSimulation& s) : sim_(s) {}
+  robot::RobotInterface& robot() override { return sim_; }
+  const sim::GroundTruth* truth() const override { return &sim_.groundTruth(); }
+
+ private:
+  sim::BulletSimulation& sim_;
+};
+
+void writeFigures(const FigureSeries& fig, const ContactMetrics& contacts, const PlanDeviation& plan,
+                  const std::string& outDir, const std::string& title) {
+  SvgFigure velocities;
+  auto panel = [&](const char* name, const char* unit, const std::vector<double>& y, const std::vector<double>& ref) {
+    auto& p = velocities.addPanel(std::string(name) + " — " + title, "walking time (s)", unit);
+    p.series.push_back({"Bullet (ground truth)", "#1f77b4", fig.t, y});
+    p.series.push_back({"reference", "#d62728", fig.t, ref, true});
+  };
+  panel("forward velocity", "m/s", fig.vx, fig.rvx);
+  panel("lateral velocity", "m/s", fig.vy, fig.rvy);
+  panel("yaw rate", "rad/s", fig.wz, fig.rwz);
+  velocities.write(outDir + "/velocities.svg");
+  SvgFigure top(900, 380);
+  auto& p = top.addPanel("top view — " + title, "x (m)", "y (m)");
+  p.equalAspect = true;
+  p.series.push_back({"base", "#1f77b4", fig.px, fig.py});
+  if (!plan.planned.empty() && !plan.start.hasNaN()) {  // the offline plan's CoM path, from the same start
+    SvgFigure::Series path{"offline plan (CoM)", "#d62728", {}, {}, true};
+    for (const Vector3& c : plan.planned) {
+      path.x.push_back(plan.start.x() + c.x() - plan.planned[0].x()), path.y.push_back(plan.start.y() + c.y() - plan.planned[0].y());
+    }
+    p.series.push_back(path);
+  }
+  p.series.push_back({"footholds planned", "#2ca02c", contacts.plannedX, contacts.plannedY, false, true});
+  p.series.push_back({"footholds (Bullet)", "#000000", contacts.actualX, contacts.actualY, false, true});
+  auto& gaitPanel = top.addPanel("contact sequence (a line: in stance)", "walking time (s)", "leg: 3 FL, 2 FR, 1 HL, 0 HR");
+  gaitPanel.height = 220;
+  const char* legs[4] = {"FL", "FR", "HL", "HR"};
+  const char* colors[4] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"};
+  for (int i = 0; i < 4; ++i) gaitPanel.series.push_back({legs[i], colors[i], fig.t, fig.stance[i]});
+  top.write(outDir + "/top_view.svg");
+}
+
+/// The offline plan the walk follows: planned now (written to outDir/offline/) or read from
+/// config.offline_plan; its velocities (heading frame, every kOfflineKnotNodes nodes) become the walk's
+/// reference.
+constexpr std::size_t kOfflineKnotNodes = 10;
+
+ocp::OfflineTrajectory offlinePlan(const WalkConfig& config, const robot::Model& model, const ocp::VelocityProfile& profile,
+                                   const std::string& outDir, const std::string& command,
+                                   const std::function<void(const std::string&)>& progress) {
+  if (!config.offlinePlan.empty()) {
+    ocp::OfflineTrajectory plan = ocp::readTrajectory(config.offlinePlan);
+    const double planned = static_cast<double>(plan.plan.states.size() - 1) * plan.dt;
+    robot::config::require(std::abs(planned - profile.duration()) <= plan.dt, "offline_plan", config.offlinePlan,
+                           "a plan of offline_scenario '" + config.offlineScenario + "' (" +
+                               std::to_string(profile.duration()) + " s; this plan lasts " + std::to_string(planned) + " s)");
+    if (progress) progress("walking the saved plan " + config.offlinePlan);
+    return plan;
+  }
+  const ocp::RobotConstants rc = ocp::RobotConstants::fromModel(model, robot::solo12::qInit());
+  const ocp::CentroidalFormulation f(config.controller.ocp, rc, ocp::Variant::Footsteps);
+  const ocp::IpoptSettings settings = ocp::offlineSettings(config.controller.ipopt);
+  if (progress) progress("planning the whole '" + config.offlineScenario + "' scenario with Ipopt...");
+  ocp::OfflineTrajectory plan = ocp::planOffline(f, profile, config.controller.gait, settings, rc.comHeight);
+  ocp::writeTrajectory(plan, outDir + "/offline", command);
+  if (!plan.plan.ok) throw std::runtime_error(std::string("the offline plan failed: ") + plan.plan.status);
+  if (progress) progress(std::string("offline plan: ") + plan.plan.status + " after " + std::to_string(plan.plan.iterations) +
+                         " iterations; written to " + outDir + "/offline/");
+  return plan;
 }
 
 }  // namespace
@@ -184,262 +337,75 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   std::filesystem::create_directories(outDir);
   robot::config::save(config, outDir + "/config.yaml");
   const robot::Model model = robot::solo12::loadModel();
-  ocp::VelocityProfile profile = config.profile();
+  const ocp::VelocityProfile commanded = config.profile();  // offline: the planned scenario's
+  ocp::VelocityProfile profile = commanded;
   const double duration = config.duration > 0.0 ? config.duration : profile.duration();
   std::vector<Vector3> planned;  // offline: the plan's CoM position per node
+  double plannedDt = config.controller.ocp.dt;
   if (config.scenario == "offline") {
-    const ocp::RobotConstants rc = ocp::RobotConstants::fromModel(model, robot::solo12::qInit());
-    const ocp::CentroidalFormulation f(config.controller.ocp, rc, ocp::Variant::Footsteps);
-    const ocp::IpoptSettings settings = ocp::offlineSettings(config.controller.ipopt);
-    if (progress) progress("planning the whole '" + config.offlineScenario + "' scenario with Ipopt...");
-    const ocp::OfflineTrajectory plan = ocp::planOffline(f, profile, ocp::parseGait(config.controller.gait), settings, rc.comHeight);
-    ocp::writeTrajectory(plan, outDir + "/offline", command);
-    if (!plan.plan.ok) throw std::runtime_error(std::string("the offline plan failed: ") + plan.plan.status);
+    const ocp::OfflineTrajectory plan = offlinePlan(config, model, profile, outDir, command, progress);
     std::vector<ocp::VelocityProfile::Knot> knots;
-    for (std::size_t k = 0; k < plan.plan.states.size(); k += 10) {
+    for (std::size_t k = 0; k < plan.plan.states.size(); k += kOfflineKnotNodes) {
       const ocp::Vector12& x = plan.plan.states[k];
       const double c = std::cos(x[5]), sn = std::sin(x[5]);
       knots.push_back({k * plan.dt, c * x[6] + sn * x[7], -sn * x[6] + c * x[7], x[11]});
     }
-    for (std::size_t k = 0; k < plan.plan.states.size(); ++k) planned.push_back(plan.plan.states[k].head<3>());
+    for (const ocp::Vector12& x : plan.plan.states) planned.push_back(x.head<3>());
+    plannedDt = plan.dt;
     profile = ocp::VelocityProfile(knots);
-    if (progress) progress(std::string("offline plan: ") + plan.plan.status + " after " + std::to_string(plan.plan.iterations) +
-                           " iterations; written to " + outDir + "/offline/");
   }
   sim::BulletSimulation simulation(model, config.sim);
   wbc::Controller controller(model, config.controller, profile);
   WalkSummary s;
   s.mpc = controller.mpcName();
-  {
-    const ocp::VelocityProfile commanded = config.profile();  // offline: the planned scenario's
-    for (int c = 0; c < 3; ++c) s.tracking[c] = holdPhase(commanded, c, duration);
-    s.commanded = describeCommand(s.tracking);
-    int lead = 0;  // the first commanded component (v_x when none is: standing, the whole walk)
-    while (lead < 2 && !s.tracking[lead].commanded) ++lead;
-    if (!s.tracking[lead].commanded) lead = 0;
-    s.holdStart = s.tracking[lead].holdStart, s.holdEnd = s.tracking[lead].holdEnd;
-  }
-
   writeMetadata(outDir, command, s.mpc,
                 {"config.yaml", "timeseries.csv", "mpc.csv", "summary.json", "velocities.svg", "top_view.svg", "replay.html"});
   if (!std::filesystem::exists(replayBundlePath())) {  // before anything runs, not after
     throw std::runtime_error("the replay page's script '" + replayBundlePath() + "' is missing (built from viewer/ with npm)");
   }
-  File series(outDir + "/timeseries.csv");
-  writeHeader(series.get());
-  const double dt = config.sim.controlPeriod, mu = config.controller.ocp.mu;
-  const long ticks = std::lround((config.controller.hold + duration) / dt);
-  std::vector<double> t, vx, vy, wz, rvx, rvy, rwz, px, py, holdVx, holdRoll, holdPitch, tickTorque;
-  // the top view's footholds at each touchdown of the plan (planned: the swing target of the tick
-  // before; actual: where the foot is in Bullet), and the contact sequence (NaN: in swing)
-  std::vector<double> plannedX, plannedY, actualX, actualY;
-  std::array<std::vector<double>, 4> stance;
-  ocp::Contacts lastContacts{};
-  ocp::FootVectors lastTargets = ocp::constantFeet(NAN);
-  std::array<double, 3> sumHold{}, sumWalk{};
-  std::array<int, 3> nHold{};
-  int walkSamples = 0;
-  s.minHeight = 1e9;
-  Vector3 lastPosition = Vector3::Zero(), walkStart = Vector3::Constant(std::nan(""));
-  // foot slip: the contact point of each foot sphere (a radius below its centre) sliding while in contact
-  robot::Data truth(model);
-  const auto footIds = robot::solo12::footFrameIds(model);
-  // the kinematic limit on Bullet's truth, as the OCP writes it (its shoulders about the MPC's state
-  // point, the base-fixed point at the nominal CoM; the foot at the OCP's foothold height)
-  const ocp::CentroidalFormulation ocpGeometry(config.controller.ocp,
-                                               ocp::RobotConstants::fromModel(model, robot::solo12::qInit()),
-                                               ocp::Variant::Nonlinear);
-  const double dLim = config.controller.ocp.kinematicLimit;
-  ocp::StateVector mpcState = ocp::StateVector::Zero(ocpGeometry.nx());
-  double slip = 0.0;
-  int stancePhases = 0;
-  std::array<bool, 4> wasInContact{};
-  ReplayRecorder replay(model, 0.02);
-  const long replayStride = std::max(1L, std::lround(replay.frameSeconds() / dt));
-  std::string error;
-  const auto wall0 = std::chrono::steady_clock::now();
-  try {
-    for (long k = 0; k < ticks; ++k) {
-      if (stop && stop->load()) {
-        throw std::runtime_error("interrupted at t = " + std::to_string(static_cast<double>(k) * dt) + " s");
-      }
-      controller.step(simulation);
-      const wbc::TickRecord& r = controller.record();
-      const sim::GroundTruth& gt = simulation.groundTruth();
-      const Eigen::Quaterniond quat(gt.q[6], gt.q[3], gt.q[4], gt.q[5]);
-      const Matrix3 R = quat.toRotationMatrix();
-      const Vector3 v = headingVelocity(R, R * gt.v.head<3>(), R * gt.v.segment<3>(3));
-      const Matrix3 Re = r.estimate.orientation.toRotationMatrix();
-      const Vector3 ve = headingVelocity(Re, r.estimate.linearVelocityWorld, Re * r.estimate.angularVelocity);
-      const Vector3 rpy = robot::rpyFromRotation(R);
-      const Vector3 position = gt.q.head<3>();
-      if (k % replayStride == 0) {
-        replay.addFrame(r.time, r.walkTime, gt.q, gt.footForces, {r.reference.vx, r.reference.vy, r.reference.wz});
-      }
-      std::FILE* f = series.get();
-      std::fprintf(f, "%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%s",
-                   r.time, r.walkTime, wbc::toString(r.mode), r.reference.vx, r.reference.vy, r.reference.wz, ve.x(),
-                   ve.y(), ve.z(), v.x(), v.y(), v.z(), position.x(), position.y(), position.z(), rpy.x(), rpy.y(), rpy.z(),
-                   r.planAge, r.mode == wbc::Mode::Walk ? wbc::toString(r.qpStatus) : "");
-      for (bool c : r.contacts) std::fprintf(f, ",%d", c ? 1 : 0);
-      for (const auto* forces : {&r.mpcForces, &r.forces, &r.compensation, &gt.footForces, &r.feet, &r.feetTarget}) {
-        for (const Vector3& fi : *forces) {
-          for (int a = 0; a < 3; ++a) std::isfinite(fi[a]) ? std::fprintf(f, ",%.4f", fi[a]) : std::fprintf(f, ",");
-        }
-      }
-      const robot::JointVector qMeasured = r.estimate.q.tail<12>();
-      for (const robot::JointVector* j : {&qMeasured, &r.command.q, &gt.torques, &r.command.tau}) {
-        for (int i = 0; i < 12; ++i) std::fprintf(f, ",%.5f", (*j)[i]);
-      }
-      std::fprintf(f, "\n");
 
-      // metrics while walking
-      if (r.walkTime >= 0.0) {
-        if (k > 0) s.distance += (position - lastPosition).head<2>().norm();
-        s.walkedSeconds = r.walkTime + dt;
-        s.minHeight = std::min(s.minHeight, position.z());
-        if (r.mode == wbc::Mode::Walk) s.peakFeedForward = std::max(s.peakFeedForward, r.command.tau.cwiseAbs().maxCoeff());
-        s.peakTorque = std::max(s.peakTorque, gt.torques.cwiseAbs().maxCoeff());
-        tickTorque.push_back(gt.torques.cwiseAbs().maxCoeff());
-        for (int i = 0; i < 4; ++i) {
-          const Vector3& fi = gt.footForces[i];
-          if (fi.z() <= 0.0) continue;
-          s.frictionViolation =
-              std::max({s.frictionViolation, std::abs(fi.x()) - mu * fi.z(), std::abs(fi.y()) - mu * fi.z()});
-        }
-        robot::forwardKinematics(model, truth, gt.q, gt.v);
-        mpcState.head<3>() = position + R * ocpGeometry.robot().comInBase;
-        mpcState[5] = rpy.z();
-        for (int i = 0; i < 4; ++i) {
-          if (gt.footContact[i]) {
-            Vector3 foot = truth.oMf[footIds[i]].p;
-            foot.z() = config.controller.ocp.footholdHeight;
-            const double excess = (ocpGeometry.shoulder(i, mpcState) - foot).squaredNorm() - dLim * dLim;
-            s.kinematicViolation = std::max(s.kinematicViolation, excess);
-            const robot::Motion m = robot::frameVelocity(model, truth, footIds[i], robot::ReferenceFrame::LOCAL_WORLD_ALIGNED);
-            const Vector3 contactPoint = m.v + m.w.cross(Vector3(0, 0, -robot::solo12::kFootRadius));
-            slip += contactPoint.head<2>().norm() * dt;
-            if (!wasInContact[i]) ++stancePhases;
-          }
-          wasInContact[i] = gt.footContact[i];
-        }
-        if (!planned.empty()) {
-          const std::size_t node = std::min(planned.size() - 1, static_cast<std::size_t>(std::lround(r.walkTime / 0.02)));
-          if (walkStart.hasNaN()) walkStart = position;
-          const double d = ((position - walkStart) - (planned[node] - planned[0])).head<2>().norm();
-          s.planDeviation = std::max(s.planDeviation, d);
-          s.planDeviationEnd = d;
-        }
-        for (int i = 0; i < 4; ++i) {
-          if (r.contacts[i] && !lastContacts[i] && std::isfinite(lastTargets[i].x())) {
-            plannedX.push_back(lastTargets[i].x()), plannedY.push_back(lastTargets[i].y());
-            const Vector3& foot = truth.oMf[footIds[i]].p;
-            actualX.push_back(foot.x()), actualY.push_back(foot.y());
-            replay.addFoothold(lastTargets[i], foot);
-          }
-        }
-        lastContacts = r.contacts, lastTargets = r.feetTarget;
-        if (k % 10 == 0) {
-          for (int i = 0; i < 4; ++i) stance[i].push_back(r.contacts[i] ? 3.0 - i : NAN);
-          t.push_back(r.walkTime), vx.push_back(v.x()), vy.push_back(v.y()), wz.push_back(v.z());
-          rvx.push_back(r.reference.vx), rvy.push_back(r.reference.vy), rwz.push_back(r.reference.wz);
-          px.push_back(position.x()), py.push_back(position.y());
-        }
-        const Vector3 trackingError = v - Vector3(r.reference.vx, r.reference.vy, r.reference.wz);
-        ++walkSamples;
-        for (int c = 0; c < 3; ++c) {
-          sumWalk[c] += trackingError[c] * trackingError[c];
-          if (r.walkTime >= s.tracking[c].holdStart && r.walkTime < s.tracking[c].holdEnd) {
-            sumHold[c] += trackingError[c] * trackingError[c];
-            ++nHold[c];
-          }
-        }
-        if (r.walkTime >= s.holdStart && r.walkTime < s.holdEnd) {
-          holdVx.push_back(v.x()), holdRoll.push_back(rpy.x()), holdPitch.push_back(rpy.y());
-        }
-      }
-      lastPosition = position;
-      if (position.z() < 0.1 || std::abs(rpy.x()) > 0.8 || std::abs(rpy.y()) > 0.8 || r.mode == wbc::Mode::Damping) {
-        s.fell = true;
-        if (progress) progress("fell at t = " + std::to_string(r.time) + " s (" + wbc::toString(r.mode) + ")");
-        break;
-      }
-      if (progress && (k + 1) % std::lround(1.0 / dt) == 0) {
-        series.flush();
-        char line[200];
-        std::snprintf(line, sizeof line, "t = %5.2f s  vx = %+.3f (ref %+.3f) m/s  wz = %+.3f (ref %+.3f) rad/s  z = %.3f m  %s",
-                      r.walkTime, v.x(), r.reference.vx, v.z(), r.reference.wz, position.z(), wbc::toString(r.mode));
-        progress(line);
-      }
-    }
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
+  const double dt = config.sim.controlPeriod;
+  ReplayRecorder replay(model, kReplayFrameSeconds);
+  detail::TimeseriesWriter series(outDir + "/timeseries.csv", false);
+  detail::TrackingMetrics tracking(commanded, duration);
+  ContactMetrics contacts(model, config.controller, replay);
+  PlanDeviation deviation(planned, plannedDt);
+  FigureSeries figures(replay);
+  detail::StopWhenDown down(progress);
+  detail::ProgressReporter reporter(progress, [](const Tick& tick) {
+    const wbc::TickRecord& r = *tick.record;
+    const BaseMotion m = BaseMotion::of(tick, true);
+    char line[200];
+    std::snprintf(line, sizeof line, "t = %5.2f s  vx = %+.3f (ref %+.3f) m/s  wz = %+.3f (ref %+.3f) rad/s  z = %.3f m  %s",
+                  r.walkTime, m.velocity.x(), r.reference.vx, m.velocity.z(), r.reference.wz, m.position.z(),
+                  wbc::toString(r.mode));
+    return std::string(line);
+  });
+  Simulated target(simulation);
+  const long ticks = std::lround((config.controller.hold + duration) / dt);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const LoopResult loop =
+      runTicks(controller, target, ticks, {&series, &tracking, &contacts, &deviation, &figures, &down, &reporter}, stop);
   s.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  series.close();
+
+  tracking.finish(s);
+  contacts.finish(s);
+  s.fell = down.down();
+  s.planDeviation = deviation.largest, s.planDeviationEnd = deviation.last;
   s.realTimeFactor = (s.walkedSeconds + config.controller.hold) / std::max(1e-9, s.wallSeconds);
   s.stats = controller.stats();
   s.dampingReason = s.stats.dampingReason;
-  for (int c = 0; c < 3; ++c) {
-    if (nHold[c] > 0) s.tracking[c].rmsHold = std::sqrt(sumHold[c] / nHold[c]);
-    if (walkSamples > 0) s.tracking[c].rmsWalk = std::sqrt(sumWalk[c] / walkSamples);
-  }
-  s.rmsForward = s.tracking[0].rmsHold, s.rmsLateral = s.tracking[1].rmsHold, s.rmsYawRate = s.tracking[2].rmsHold;
-  if (!holdVx.empty()) {
-    auto half = [](const std::vector<double>& x) {
-      const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-      return 0.5 * (*hi - *lo);
-    };
-    s.oscillationForward = half(holdVx), s.oscillationRoll = half(holdRoll), s.oscillationPitch = half(holdPitch);
-  }
-  if (s.minHeight > 1e8) s.minHeight = 0.0;
-  s.torqueP99 = percentile(tickTorque, 0.99);
-  s.slipPerStep = stancePhases > 0 ? slip / stancePhases : 0.0;
-
-  // the solver log
-  std::vector<double> solve, solveModel;
+  const SolveStats solve = solveStats(controller.mpcLog());
+  s.solveMedian = solve.median, s.solveP99 = solve.p99, s.solveMax = solve.max;
+  s.solveModelMedian = solve.modelMedian, s.solveModelP99 = solve.modelP99;
+  s.plannedFrictionViolation = solve.plannedFriction, s.plannedKinematicViolation = solve.plannedKinematic;
   writeMpcLog(controller.mpcLog(), outDir + "/mpc.csv");
-  for (const wbc::MpcRecord& m : controller.mpcLog()) {
-    if (!m.injected) solve.push_back(m.primarySeconds), solveModel.push_back(m.primaryModelSeconds);
-    if (m.source == wbc::PlanSource::Primary) {  // the primary solver's own plans (a fallback plan is the DDP's)
-      s.plannedFrictionViolation = std::max(s.plannedFrictionViolation, m.frictionViolation);
-      s.plannedKinematicViolation = std::max(s.plannedKinematicViolation, m.kinematicViolation);
-    }
-  }
-  s.solveMedian = percentile(solve, 0.5), s.solveP99 = percentile(solve, 0.99);
-  s.solveMax = solve.empty() ? 0.0 : *std::max_element(solve.begin(), solve.end());
-  s.solveModelMedian = percentile(solveModel, 0.5), s.solveModelP99 = percentile(solveModel, 0.99);
-  series.flush();
-  writeSummary(s, outDir + "/summary.json", command, error);
-
-  SvgFigure velocities;
+  writeSummary(s, outDir + "/summary.json", command, loop.error, tracking.source());
   const std::string title = config.scenario + ", " + s.mpc + (s.fell ? " (fell)" : "");
-  auto panel = [&](const char* name, const char* unit, const std::vector<double>& y, const std::vector<double>& ref) {
-    auto& p = velocities.addPanel(std::string(name) + " — " + title, "walking time (s)", unit);
-    p.series.push_back({"Bullet (ground truth)", "#1f77b4", t, y});
-    p.series.push_back({"reference", "#d62728", t, ref, true});
-  };
-  panel("forward velocity", "m/s", vx, rvx);
-  panel("lateral velocity", "m/s", vy, rvy);
-  panel("yaw rate", "rad/s", wz, rwz);
-  velocities.write(outDir + "/velocities.svg");
-  SvgFigure top(900, 380);
-  auto& p = top.addPanel("top view — " + title, "x (m)", "y (m)");
-  p.equalAspect = true;
-  p.series.push_back({"base", "#1f77b4", px, py});
-  if (!planned.empty() && !walkStart.hasNaN()) {  // the offline plan's CoM path, from the same start
-    SvgFigure::Series plan{"offline plan (CoM)", "#d62728", {}, {}, true};
-    for (const Vector3& c : planned) plan.x.push_back(walkStart.x() + c.x() - planned[0].x()), plan.y.push_back(walkStart.y() + c.y() - planned[0].y());
-    p.series.push_back(plan);
-  }
-  p.series.push_back({"footholds planned", "#2ca02c", plannedX, plannedY, false, true});
-  p.series.push_back({"footholds (Bullet)", "#000000", actualX, actualY, false, true});
-  auto& gaitPanel = top.addPanel("contact sequence (a line: in stance)", "walking time (s)", "leg: 3 FL, 2 FR, 1 HL, 0 HR");
-  gaitPanel.height = 220;
-  const char* colors[4] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"};
-  for (int i = 0; i < 4; ++i) gaitPanel.series.push_back({kLegs[i], colors[i], t, stance[i]});
-  top.write(outDir + "/top_view.svg");
+  writeFigures(figures, contacts, deviation, outDir, title);
   replay.write(outDir + "/replay.html", title);
-  if (!error.empty()) throw std::runtime_error(error + " (the run folder " + outDir + " holds what was written)");
+  if (!loop.error.empty()) throw std::runtime_error(loop.error + " (the run folder " + outDir + " holds what was written)");
   return s;
 }
 

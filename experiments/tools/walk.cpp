@@ -1,14 +1,12 @@
-// The main job: a closed-loop walk of the Solo-12 in Bullet, written to a run folder.
-//   solo12_walk [--config FILE.yaml] [--scenario forward|s-curve|stand] [--variant linear|nonlinear|footsteps]
-//               [--solver ddp|ipopt] [--out DIR]
-// Command-line choices override the config file (defaults: experiments/configs/walk.yaml).
+// The main job: a closed-loop walk of the Solo-12 in Bullet, written to a run folder. Command-line
+// choices override the config file (defaults: experiments/configs/walk.yaml); --help lists them.
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <exception>
 #include <string>
 
 #include "experiments/walk.hpp"
+#include "robot/cli.hpp"
 
 namespace {
 std::atomic<bool> stopRequested{false};
@@ -16,49 +14,38 @@ void requestStop(int) { stopRequested = true; }  // the run ends at the next tic
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string configPath = experiments::configsDirectory() + "/walk.yaml", scenario, variant, solver, out;
-  std::string command;
-  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::printf(
-          "usage: %s [--config FILE] [--scenario NAME] [--variant NAME] [--solver ddp|ipopt] [--out DIR]\n"
-          "A closed-loop walk of the Solo-12 in Bullet, written to a run folder (config.yaml, timeseries.csv,\n"
-          "mpc.csv, summary.json, velocities.svg, top_view.svg, replay.html).\n"
-          "  --config FILE    a walk config (default %s/walk.yaml); unknown keys are errors\n"
-          "  --scenario NAME  forward | s-curve | stand | turn | custom (knots in the config) | offline\n"
-          "  --variant NAME   linear | nonlinear | footsteps\n"
-          "  --solver NAME    ddp (penalty form) | ipopt (hard constraints, DDP fallback)\n"
-          "  --out DIR        the run folder (default runs/walk-SCENARIO-VARIANT-SOLVER)\n"
-          "Command-line choices override the config. Exit status: 0 walked, 1 fell or failed, 2 bad arguments.\n",
-          argv[0], experiments::configsDirectory().c_str());
-      return 0;
-    }
-    std::string* target = a == "--config" ? &configPath : a == "--scenario" ? &scenario : a == "--variant" ? &variant
-                        : a == "--solver" ? &solver : a == "--out" ? &out : nullptr;
-    if (!target || i + 1 >= argc) {
-      std::fprintf(stderr,
-                   "usage: %s [--config FILE] [--scenario NAME] [--variant NAME] [--solver ddp|ipopt] [--out DIR]\n"
-                   "(unknown or incomplete argument '%s'; --help for more)\n",
-                   argv[0], a.c_str());
-      return 2;
-    }
-    *target = argv[++i];
-  }
-  try {
+  std::string configPath = experiments::configsDirectory() + "/walk.yaml", scenario, variant, solver, offlinePlan, out;
+  double duration = -1.0;
+  robot::cli::CommandLine cli(
+      "solo12_walk",
+      "A closed-loop walk of the Solo-12 in Bullet, written to a run folder (config.yaml, timeseries.csv,\n"
+      "mpc.csv, summary.json, velocities.svg, top_view.svg, replay.html).",
+      "Command-line choices override the config. Exit status: 0 walked, 1 fell or failed, 2 bad arguments.\n");
+  cli.option("--config", "FILE", "a walk config (default " + configPath + "); unknown keys are errors", configPath);
+  cli.option("--scenario", "NAME", "forward | s-curve | stand | turn | custom (knots in the config) | offline", scenario);
+  cli.option("--variant", "NAME", "linear | nonlinear | footsteps", variant);
+  cli.option("--solver", "NAME", "ddp (penalty form) | ipopt (hard constraints, DDP fallback)", solver);
+  cli.option("--offline-plan", "CSV", "with --scenario offline: walk this saved plan (solo12_offline_trajectory's "
+             "trajectory.csv) instead of planning", offlinePlan);
+  cli.number("--duration", "S", "s of walking (default: the config's; 0: the scenario's own)", duration);
+  cli.option("--out", "DIR", "the run folder (default runs/walk-SCENARIO-VARIANT-SOLVER)", out);
+  return robot::cli::run(argc, argv, cli, [&] {
+    using robot::cli::choice;
     auto config = robot::config::load<experiments::WalkConfig>(configPath);
     if (!scenario.empty()) config.scenario = scenario;
-    if (!variant.empty()) config.controller.variant = variant;
-    if (!solver.empty()) config.controller.solver = solver;
-    if (out.empty()) out = "runs/walk-" + config.scenario + "-" + config.controller.variant + "-" + config.controller.solver;
-    std::printf("walking '%s' with the %s-%s MPC (%s mode); run folder %s\n", config.scenario.c_str(),
-                config.controller.variant.c_str(), config.controller.solver.c_str(), config.controller.mpcMode.c_str(),
-                out.c_str());
+    if (!variant.empty()) config.controller.variant = choice<ocp::Variant>("--variant", variant);
+    if (!solver.empty()) config.controller.solver = choice<wbc::Solver>("--solver", solver);
+    if (!offlinePlan.empty()) config.offlinePlan = offlinePlan;
+    if (duration >= 0.0) config.duration = duration;
+    const std::string mpc = std::string(robot::config::name(config.controller.variant)) + "-" +
+                            robot::config::name(config.controller.solver);
+    if (out.empty()) out = "runs/walk-" + config.scenario + "-" + mpc;
+    std::printf("walking '%s' with the %s MPC (%s mode); run folder %s\n", config.scenario.c_str(), mpc.c_str(),
+                robot::config::name(config.controller.mpcMode), out.c_str());
     std::signal(SIGINT, requestStop);
     std::signal(SIGTERM, requestStop);
     const auto s = experiments::runWalk(
-        config, out, command,
+        config, out, cli.command(),
         [](const std::string& line) {
           std::printf("  %s\n", line.c_str());
           std::fflush(stdout);
@@ -80,8 +67,5 @@ int main(int argc, char** argv) {
                 1e3 * s.solveModelMedian, 1e3 * s.solveP99, s.stats.ddpFallbacks, s.stats.shiftedFallbacks, s.realTimeFactor,
                 out.c_str());
     return s.fell ? 1 : 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

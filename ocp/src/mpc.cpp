@@ -9,7 +9,7 @@ void planHorizon(const CentroidalFormulation& f, const MpcInput& input, const Ga
   const int N = c.horizon;
   planReference(input.x0.head<3>(), input.x0[5], input.reference, input.height, c.dt, N, h.xref);
   // eq. 11's h: measured (the CoM height of x0) as printed, the reference in the authors' code
-  const double height = c.heuristic == "paper" ? input.x0[2] : input.height;
+  const double height = c.heuristic == Heuristic::Paper ? input.x0[2] : input.height;
   planFootholds(c, f.robot(), gait, h.xref, input.feet, input.velocity, input.reference, height, h.footholds);
   completeHorizon(f, gait, h);
 }

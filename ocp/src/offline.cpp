@@ -1,6 +1,7 @@
 #include "ocp/offline.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -54,20 +55,29 @@ OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProf
   return t;
 }
 
+namespace {
+
+// trajectory.csv's header: t, contacts, state, reference, forces, footholds
+std::string trajectoryHeader() {
+  const char* legs[] = {"FL", "FR", "HL", "HR"};
+  const char* stateNames[] = {"x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "wx", "wy", "wz"};
+  std::string h = "t";
+  for (const char* l : legs) h += std::string(",contact_") + l;
+  for (const char* s : stateNames) h += std::string(",") + s;
+  for (const char* s : stateNames) h += std::string(",ref_") + s;
+  for (const char* l : legs) h += std::string(",f") + l + "_x,f" + l + "_y,f" + l + "_z";
+  for (const char* l : legs) h += std::string(",r") + l + "_x,r" + l + "_y,r" + l + "_z";
+  return h;
+}
+
+}  // namespace
+
 void writeTrajectory(const OfflineTrajectory& t, const std::string& directory, const std::string& command) {
   const MpcSolution& p = t.plan;
   std::filesystem::create_directories(directory);
-  const char* legs[] = {"FL", "FR", "HL", "HR"};
-  const char* stateNames[] = {"x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz", "wx", "wy", "wz"};
   std::ofstream csv(directory + "/trajectory.csv");
   if (!csv) throw std::runtime_error(directory + "/trajectory.csv: cannot write");
-  csv << "t";
-  for (const char* l : legs) csv << ",contact_" << l;
-  for (const char* s : stateNames) csv << "," << s;
-  for (const char* s : stateNames) csv << ",ref_" << s;
-  for (const char* l : legs) csv << ",f" << l << "_x,f" << l << "_y,f" << l << "_z";
-  for (const char* l : legs) csv << ",r" << l << "_x,r" << l << "_y,r" << l << "_z";
-  csv << "\n" << std::setprecision(10);
+  csv << trajectoryHeader() << "\n" << std::setprecision(10);
   for (std::size_t k = 0; k < p.states.size(); ++k) {
     csv << k * t.dt;
     for (int i = 0; i < kFeet; ++i) csv << "," << int(p.contacts[k][i]);
@@ -92,6 +102,70 @@ void writeTrajectory(const OfflineTrajectory& t, const std::string& directory, c
        << ",\n  \"solve_seconds\": " << p.solveSeconds << ",\n  \"cost\": " << std::setprecision(12) << p.cost
        << ",\n  \"columns\": \"see the header row of trajectory.csv (SI units, MPC/world frame)\",\n  \"command\": \""
        << escape(command) << "\"\n}\n";
+}
+
+OfflineTrajectory readTrajectory(const std::string& csvPath) {
+  std::ifstream csv(csvPath);
+  if (!csv) throw std::runtime_error(csvPath + ": cannot read the trajectory file");
+  std::string line;
+  if (!std::getline(csv, line) || line != trajectoryHeader()) {
+    throw std::runtime_error(csvPath + ":1: not a trajectory.csv of solo12_offline_trajectory (its header differs)");
+  }
+  constexpr int kColumns = 1 + kFeet + 12 + 12 + 3 * kFeet + 3 * kFeet;
+  OfflineTrajectory t;
+  MpcSolution& p = t.plan;
+  std::vector<double> times;
+  for (int row = 2; std::getline(csv, line); ++row) {
+    const std::string where = csvPath + ":" + std::to_string(row) + ": ";
+    std::vector<double> v;
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t end = line.find(',', start);
+      const std::string cell = line.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      std::size_t used = 0;
+      double x = 0.0;
+      try {
+        x = std::stod(cell, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != cell.size() || !std::isfinite(x)) throw std::runtime_error(where + "'" + cell + "' is not a number");
+      v.push_back(x);
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+    if (static_cast<int>(v.size()) != kColumns) {
+      throw std::runtime_error(where + std::to_string(v.size()) + " columns, the header has " + std::to_string(kColumns));
+    }
+    int c = 0;
+    times.push_back(v[c++]);
+    Contacts contacts{};
+    for (int i = 0; i < kFeet; ++i) contacts[i] = v[c++] != 0.0;
+    Vector12 x, ref;
+    for (int j = 0; j < 12; ++j) x[j] = v[c++];
+    for (int j = 0; j < 12; ++j) ref[j] = v[c++];
+    FootVectors forces, footholds;
+    for (int i = 0; i < kFeet; ++i, c += 3) forces[i] = Vector3(v[c], v[c + 1], v[c + 2]);
+    for (int i = 0; i < kFeet; ++i, c += 3) footholds[i] = Vector3(v[c], v[c + 1], v[c + 2]);
+    p.contacts.push_back(contacts);
+    p.states.push_back(x);
+    p.reference.push_back(ref);
+    p.forceTrajectory.push_back(forces);
+    p.footholds.push_back(footholds);
+  }
+  if (times.size() < 2) throw std::runtime_error(csvPath + ": a trajectory needs at least two rows");
+  t.dt = times[1] - times[0];
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    if (!(t.dt > 0.0) || std::abs(times[k] - times[k - 1] - t.dt) > 1e-9) {
+      throw std::runtime_error(csvPath + ":" + std::to_string(k + 2) + ": t = " + std::to_string(times[k]) +
+                               " breaks the constant node spacing " + std::to_string(t.dt) + " s");
+    }
+  }
+  p.forceTrajectory.pop_back();  // forces of nodes 0..N-1 (the last row's are zero)
+  if (!p.forceTrajectory.empty()) p.forces = p.forceTrajectory.front();
+  p.ok = true;
+  p.status = "read from file";
+  return t;
 }
 
 }  // namespace ocp

@@ -114,7 +114,7 @@ void planFootholds(const OcpConfig& config, const RobotConstants& robot, const G
         const Eigen::Vector2d vm = referenceAsMeasured ? vr
                                                        : Eigen::Vector2d(c * velocity.x() - s * velocity.y(),
                                                                          s * velocity.x() + c * velocity.y());
-        const bool paper = config.heuristic == "paper";
+        const bool paper = config.heuristic == Heuristic::Paper;
         const double T = gait.phaseLength(i, paper ? k - 1 : k) * config.dt;  // swing before / stance from k
         const double wz = referenceAsMeasured ? x[11] : vref.wz;
         const Eigen::Vector2d cross(vm.y() * wz, -vm.x() * wz);  // v × ω*, horizontal part

@@ -8,9 +8,26 @@
 
 namespace robot::solo12 {
 
+namespace {
+std::string& chosenDataDirectory() {
+  static std::string dir;
+  return dir;
+}
+bool holdsData(const std::filesystem::path& dir) { return std::filesystem::exists(dir / "robot/models/solo12.urdf"); }
+}  // namespace
+
+void setDataDirectory(const std::string& dir) { chosenDataDirectory() = dir; }
+
 std::string dataDirectory() {
+  if (!chosenDataDirectory().empty()) return chosenDataDirectory();
   if (const char* dir = std::getenv("SOLO12_DATA_DIR"); dir && *dir) return dir;
-  if (std::filesystem::exists(SOLO_SOURCE_DATA_DIR "/robot/models/solo12.urdf")) return SOLO_SOURCE_DATA_DIR;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = (exe.parent_path() / SOLO_INSTALL_RELATIVE_DATA_DIR).lexically_normal();
+    if (holdsData(installed)) return installed.string();
+  }
+  if (holdsData(SOLO_SOURCE_DATA_DIR)) return SOLO_SOURCE_DATA_DIR;
   return SOLO_INSTALL_DATA_DIR;
 }
 

@@ -4,24 +4,18 @@
 #include <iostream>
 #include <string>
 
+#include "robot/cli.hpp"
 #include "robot/robot.hpp"
 
 int main(int argc, char** argv) {
-  const std::string arg = argc > 1 ? argv[1] : "";
-  if (arg == "--help" || arg == "-h") {
-    std::printf("usage: %s [MODEL.urdf]\n"
-                "Prints the parsed Solo-12 model (joints, limits, feet, mass, inertia) of the project's URDF, or of\n"
-                "the given one.\n",
-                argv[0]);
-    return 0;
-  }
-  if (argc > 2 || (!arg.empty() && arg[0] == '-')) {
-    std::fprintf(stderr, "usage: %s [MODEL.urdf] (--help for more)\n", argv[0]);
-    return 2;
-  }
-  try {
+  std::string urdf;
+  robot::cli::CommandLine cli("solo12_model_summary",
+                              "Prints the parsed Solo-12 model (joints, limits, feet, mass, inertia) of the project's URDF, or of\n"
+                              "the given one.");
+  cli.positional("MODEL.urdf", "a URDF (default: the project's)", urdf, false);
+  return robot::cli::run(argc, argv, cli, [&] {
     using namespace robot;
-    const Model model = argc > 1 ? solo12::loadModel(argv[1]) : solo12::loadModel();
+    const Model model = urdf.empty() ? solo12::loadModel() : solo12::loadModel(urdf);
     Data data(model);
     std::printf("model '%s' from %s\n", model.name.c_str(), model.source.c_str());
     std::printf("nq = %d, nv = %d, bodies = %d, frames = %zu, total mass = %.8f kg\n", model.nq, model.nv,
@@ -45,8 +39,5 @@ int main(int argc, char** argv) {
                 data.com.x() - q[0], data.com.y() - q[1], data.com.z() - q[2]);
     std::cout << "composite inertia about the CoM at q_init (kg m^2):\n" << I << "\n";
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -1,7 +1,5 @@
 // solo12_board_emulator: the Solo-12's master board emulated over UDP, the Bullet simulation paced at
-// real time on the board's end of the wire protocol, for solo12_run to talk to.
-//   solo12_board_emulator [--config FILE] [--port N] [--latency-ms X] [--jitter-ms X] [--loss F]
-//                         [--seed N] [--duration S] [--out DIR]
+// real time on the board's end of the wire protocol, for solo12_run to talk to; --help lists the options.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "robot/cli.hpp"
 #include "robot/estimator.hpp"
 #include "robot/realtime.hpp"
 #include "robot/solo12.hpp"
@@ -19,10 +18,6 @@
 namespace {
 std::atomic<bool> stopRequested{false};
 void requestStop(int) { stopRequested = true; }
-
-const char* kUsage =
-    "usage: %s [--config FILE] [--port N] [--latency-ms X] [--jitter-ms X] [--loss F] [--seed N] [--duration S]\n"
-    "          [--priority P] [--out DIR]\n";
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -33,53 +28,35 @@ double percentile(std::vector<double> v, double p) {
 
 int main(int argc, char** argv) {
   std::string configPath = robot::solo12::dataDirectory() + "/sim/configs/emulator.yaml", out = "runs/board-emulator";
-  std::string port, latency, jitter, loss, seed, duration, priority;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::printf(kUsage, argv[0]);
-      std::printf(
-          "The Solo-12's master board, emulated: the Bullet simulation paced at real time (1 kHz cycles on the\n"
-          "monotonic clock) answering the wire protocol (docs/wire-protocol.md) over UDP, with the board's\n"
-          "behaviour: the command timeout damps the motors, a bad packet from the controller damps for its cycle,\n"
-          "malformed, stale, replayed or foreign packets are refused and counted, never applied.\n"
-          "  --config FILE   emulator config (default %s); unknown keys are errors\n"
-          "  --port N        UDP port to listen on (config: port)\n"
-          "  --latency-ms X  one-way delay added to every datagram, each direction\n"
-          "  --jitter-ms X   a further uniform [0, X] ms per datagram\n"
-          "  --loss F        fraction of datagrams dropped, each direction\n"
-          "  --seed N        of the link's draws\n"
-          "  --duration S    stop after S s of board time (default 0: at SIGINT / SIGTERM)\n"
-          "  --priority P    SCHED_FIFO priority when permitted (default 70; 0: normal scheduler)\n"
-          "  --out DIR       truth.csv (Bullet ground truth every 10 ms) and summary.json (default %s)\n"
-          "It prints 'listening on HOST:PORT' when ready. Exit status 0; 1 on an error or a bad value; 2 on an unknown\n"
-          "argument.\n",
-          configPath.c_str(), out.c_str());
-      return 0;
-    }
-    std::string* target = a == "--config" ? &configPath : a == "--port" ? &port : a == "--latency-ms" ? &latency
-                        : a == "--jitter-ms" ? &jitter : a == "--loss" ? &loss : a == "--seed" ? &seed
-                        : a == "--duration" ? &duration : a == "--priority" ? &priority : a == "--out" ? &out : nullptr;
-    if (!target || i + 1 >= argc) {
-      std::fprintf(stderr, kUsage, argv[0]);
-      std::fprintf(stderr, "(unknown or incomplete argument '%s'; --help for more)\n", a.c_str());
-      return 2;
-    }
-    *target = argv[++i];
-  }
-  try {
+  double port = -1.0, latencyMs = -1.0, jitterMs = -1.0, loss = -1.0, seed = -1.0, seconds = 0.0;
+  int rtPriority = 70;
+  robot::cli::CommandLine cli(
+      "solo12_board_emulator",
+      "The Solo-12's master board, emulated: the Bullet simulation paced at real time (1 kHz cycles on the\n"
+      "monotonic clock) answering the wire protocol (docs/wire-protocol.md) over UDP, with the board's\n"
+      "behaviour: the command timeout damps the motors, a bad packet from the controller damps for its cycle,\n"
+      "malformed, stale, replayed or foreign packets are refused and counted, never applied.",
+      "It prints 'listening on HOST:PORT' when ready. Exit status 0; 1 on an error or a bad value; 2 on a bad\n"
+      "argument.\n");
+  cli.option("--config", "FILE", "emulator config (default " + configPath + "); unknown keys are errors", configPath);
+  cli.number("--port", "N", "UDP port to listen on (config: port)", port);
+  cli.number("--latency-ms", "X", "one-way delay added to every datagram, each direction", latencyMs);
+  cli.number("--jitter-ms", "X", "a further uniform [0, X] ms per datagram", jitterMs);
+  cli.number("--loss", "F", "fraction of datagrams dropped, each direction", loss);
+  cli.number("--seed", "N", "of the link's draws", seed);
+  cli.number("--duration", "S", "stop after S s of board time (default 0: at SIGINT / SIGTERM)", seconds);
+  cli.integer("--priority", "P", "SCHED_FIFO priority when permitted (default 70; 0: normal scheduler)", rtPriority, 0, 99);
+  cli.option("--out", "DIR", "truth.csv (Bullet ground truth every 10 ms) and summary.json (default " + out + ")", out);
+  return robot::cli::run(argc, argv, cli, [&] {
     auto config = robot::config::load<sim::BoardConfig>(configPath);
-    const auto number = robot::config::commandLineNumber;
-    if (!port.empty()) config.port = static_cast<int>(number("--port", port));
-    if (!latency.empty()) config.latency = 1e-3 * number("--latency-ms", latency);
-    if (!jitter.empty()) config.jitter = 1e-3 * number("--jitter-ms", jitter);
-    if (!loss.empty()) config.loss = number("--loss", loss);
-    if (!seed.empty()) config.seed = static_cast<int>(number("--seed", seed));
+    // (a value given on the command line is checked by the config's validate(), naming its key)
+    if (port >= 0.0) config.port = static_cast<int>(port);
+    if (latencyMs >= 0.0) config.latency = 1e-3 * latencyMs;
+    if (jitterMs >= 0.0) config.jitter = 1e-3 * jitterMs;
+    if (loss >= 0.0) config.loss = loss;
+    if (seed >= 0.0) config.seed = static_cast<int>(seed);
     config.validate();
-    const double seconds = duration.empty() ? 0.0 : number("--duration", duration);
-    const int rtPriority = priority.empty() ? 70 : static_cast<int>(number("--priority", priority));
-    if (seconds < 0.0) throw robot::config::ConfigError("--duration " + duration + ": must be >= 0 s");
-    if (rtPriority < 0 || rtPriority > 99) throw robot::config::ConfigError("--priority " + priority + ": must be in [0, 99]");
+    if (seconds < 0.0) throw robot::cli::UsageError("--duration " + std::to_string(seconds) + ": must be >= 0 s");
 
     std::filesystem::create_directories(out);
     robot::config::save(config, out + "/config.yaml");
@@ -156,8 +133,5 @@ int main(int argc, char** argv) {
                 k * dt, sim::toString(board.state()), s.commandsAccepted, s.refused.total(), s.timeouts,
                 s.fell ? ", the robot FELL" : "", out.c_str());
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -44,8 +44,8 @@ TEST_P(SixMpcs, WalkTheScenarioWithoutFalling) {
   const auto& [scenario, variant, solver] = GetParam();
   WalkConfig config;
   config.scenario = scenario;
-  config.controller.variant = variant;
-  config.controller.solver = solver;
+  config.controller.variant = robot::config::fromName<ocp::Variant>(variant, "variant");
+  config.controller.solver = robot::config::fromName<wbc::Solver>(solver, "solver");
   const WalkSummary s = walk(config, scenario + "-" + variant + "-" + solver);
   EXPECT_FALSE(s.fell) << s.dampingReason;
   EXPECT_NEAR(s.walkedSeconds, config.profile().duration(), 1e-6);
@@ -79,8 +79,8 @@ TEST(ClosedLoop, TheCompensationTermHalvesTheForwardOscillation) {
   // both (docs/wbc.md shows why).
   for (const char* state : {"base", "com"}) {
     WalkConfig config;
-    config.controller.variant = "footsteps";
-    config.controller.mpcState = state;
+    config.controller.variant = ocp::Variant::Footsteps;
+    config.controller.mpcState = robot::config::fromName<wbc::MpcState>(state, "mpc_state");
     const WalkSummary on = walk(config, std::string("compensation-on-") + state);
     config.controller.wbc.compensation = false;
     const WalkSummary off = walk(config, std::string("compensation-off-") + state);
@@ -101,7 +101,7 @@ TEST(ClosedLoop, TheCompensationTermHalvesTheForwardOscillation) {
 
 TEST(ClosedLoop, ThirtyPercentOfIpoptSolvesFailingTheRobotWalksOnTheFallbacks) {
   WalkConfig config;
-  config.controller.solver = "ipopt";
+  config.controller.solver = wbc::Solver::Ipopt;
   config.controller.faults.fraction = 0.3;
   const WalkSummary s = walk(config, "faults-fail");
   EXPECT_FALSE(s.fell) << s.dampingReason;
@@ -124,8 +124,8 @@ TEST(ClosedLoop, LateSolvesAreRejectedAndTheDdpPlanIsUsed) {
   WalkConfig config;
   config.scenario = "stand";
   config.duration = 2.0;
-  config.controller.solver = "ipopt";
-  config.controller.faults = {0.3, "late", 2};
+  config.controller.solver = wbc::Solver::Ipopt;
+  config.controller.faults = {0.3, wbc::FaultMode::Late, 2};
   const WalkSummary s = walk(config, "faults-late");
   EXPECT_FALSE(s.fell) << s.dampingReason;
   EXPECT_GT(s.stats.lateSolves, 10);
@@ -140,8 +140,8 @@ TEST(ClosedLoop, WithNoFallbackAndEveryPlanLostTheRobotGoesToDamping) {
   config.scenario = "stand";
   config.duration = 2.0;
   config.controller.fallback = false;
-  config.controller.faults = {1.0, "fail", 1};
-  config.controller.solver = "ipopt";
+  config.controller.faults = {1.0, wbc::FaultMode::Fail, 1};
+  config.controller.solver = wbc::Solver::Ipopt;
   const WalkSummary s = walk(config, "faults-all");
   EXPECT_TRUE(s.fell);  // damping mode ends the walk
   EXPECT_NE(s.dampingReason.find("no valid MPC plan"), std::string::npos) << s.dampingReason;
@@ -152,7 +152,7 @@ TEST(ClosedLoop, EveryLinkOfTheFallbackChainIsReachedByInjection) {
   WalkConfig config;
   config.scenario = "stand";
   config.duration = 2.0;
-  config.controller.solver = "ipopt";
+  config.controller.solver = wbc::Solver::Ipopt;
   config.controller.faults.fraction = 1.0;
   config.controller.faults.backupFraction = 0.5;
   const WalkSummary s = walk(config, "faults-backup");
@@ -163,7 +163,7 @@ TEST(ClosedLoop, EveryLinkOfTheFallbackChainIsReachedByInjection) {
   EXPECT_EQ(s.stats.ddpFallbacks + s.stats.shiftedFallbacks, s.stats.primaryFailures);
   EXPECT_EQ(s.stats.injectedBackupFaults, s.stats.shiftedFallbacks);
   // both failing from t = 1 s: the last plan is shifted for its 24 nodes, then damping
-  config.controller.faults = {1.0, "fail", 1, 1.0, 1.0};
+  config.controller.faults = {1.0, wbc::FaultMode::Fail, 1, 1.0, 1.0};
   const WalkSummary lost = walk(config, "faults-exhausted");
   EXPECT_TRUE(lost.fell);
   EXPECT_EQ(lost.stats.shiftedFallbacks, 24);
@@ -173,7 +173,7 @@ TEST(ClosedLoop, EveryLinkOfTheFallbackChainIsReachedByInjection) {
 TEST(ClosedLoop, TheMpcInItsOwnThreadWalks) {
   WalkConfig config;
   config.timeScale = 0.6;
-  config.controller.mpcMode = "thread";
+  config.controller.mpcMode = wbc::MpcMode::Thread;
   const WalkSummary s = walk(config, "thread");
   EXPECT_FALSE(s.fell) << s.dampingReason;
   EXPECT_LT(s.rmsForward, 0.15);
@@ -343,7 +343,7 @@ WalkConfig custom(std::vector<ocp::VelocityProfile::Knot> knots) {
 // solver): Ipopt plans nearly every update, and no primary solve runs past mpc_budget on the model clock.
 TEST(ClosedLoop, AtOnePointTwoMetresPerSecondIpoptPlansNearlyEveryUpdateWithinItsBudget) {
   WalkConfig config = custom({{0.0, 0.0, 0.0, 0.0}, {3.0, 1.2, 0.0, 0.0}, {8.0, 1.2, 0.0, 0.0}, {10.0, 0.0, 0.0, 0.0}});
-  config.controller.solver = "ipopt";
+  config.controller.solver = wbc::Solver::Ipopt;
   const WalkSummary s = walk(config, "fast-ipopt");
   EXPECT_FALSE(s.fell) << s.dampingReason;
   // measured 3 of 550 (each a warm solve stopped at its 20-iteration budget with the elastic
@@ -374,9 +374,9 @@ TEST(Determinism, TwoRunsOfTheSameWalkAtOnceWriteIdenticalTimeSeries) {
   for (const char* mode : {"sync", "thread"}) {
     WalkConfig config;
     config.timeScale = 0.4;
-    config.controller.solver = "ipopt";
-    config.controller.mpcMode = mode;
-    config.controller.faults = {0.1, "fail", 3};
+    config.controller.solver = wbc::Solver::Ipopt;
+    config.controller.mpcMode = robot::config::fromName<wbc::MpcMode>(mode, "mpc_mode");
+    config.controller.faults = {0.1, wbc::FaultMode::Fail, 3};
     std::vector<WalkSummary> s(2);
     std::vector<std::thread> runs;
     for (int i = 0; i < 2; ++i) {
@@ -397,8 +397,8 @@ TEST(Determinism, ThreadModeTakesUpEachPlanWhenItsModelledComputeTimeHasPassed) 
   WalkConfig config;
   config.scenario = "stand";
   config.duration = 1.0;
-  config.controller.solver = "ipopt";
-  config.controller.mpcMode = "thread";
+  config.controller.solver = wbc::Solver::Ipopt;
+  config.controller.mpcMode = wbc::MpcMode::Thread;
   walk(config, "thread-delay");
   const auto rows = readCsv(runFolder("thread-delay") + "/mpc.csv");
   ASSERT_GT(rows.size(), 40u);
@@ -418,7 +418,7 @@ TEST_P(Turning, SeveralFullRevolutionsWithoutFalling) {
   const double revolutions = solver == "ipopt" ? 2.0 : 3.0;
   const double end = 1.0 + revolutions * 2.0 * M_PI / std::abs(wz) + 0.5;
   WalkConfig config = custom({{0, 0, 0, 0}, {1, vx, 0, wz}, {end, vx, 0, wz}});
-  config.controller.solver = solver;
+  config.controller.solver = robot::config::fromName<wbc::Solver>(solver, "solver");
   const std::string name = "turn-" + std::to_string(vx) + "-" + std::to_string(wz) + "-" + solver;
   const WalkSummary s = walk(config, name);
   EXPECT_FALSE(s.fell) << s.dampingReason;
@@ -453,14 +453,14 @@ TEST(ClosedLoop, EveryCellOfEveryOutputIsDefined) {
   WalkConfig walking;
   walking.timeScale = 0.2;
   walking.duration = 1.5;
-  walking.controller.solver = "ipopt";
+  walking.controller.solver = wbc::Solver::Ipopt;
   walk(walking, "cells-walk");
   WalkConfig lost;  // ends in damping: every plan lost, no fallback
   lost.scenario = "stand";
   lost.duration = 1.0;
-  lost.controller.solver = "ipopt";
+  lost.controller.solver = wbc::Solver::Ipopt;
   lost.controller.fallback = false;
-  lost.controller.faults = {1.0, "fail", 1};
+  lost.controller.faults = {1.0, wbc::FaultMode::Fail, 1};
   walk(lost, "cells-damping");
   for (const char* name : {"cells-walk", "cells-damping"}) {
     const std::string dir = runFolder(name);
@@ -538,18 +538,18 @@ TEST(Summary, ALateralScenarioReportsItsLateralTracking) {
 
 TEST(Gaits, EveryOfferedGaitWalksItsScenario) {
   WalkConfig walkGait;
-  walkGait.controller.gait = "walk";
+  walkGait.controller.gait = ocp::GaitType::Walk;
   const WalkSummary s = walk(walkGait, "gait-walk");
   EXPECT_FALSE(s.fell) << s.dampingReason;
   EXPECT_LT(s.rmsForward, 0.1);
   WalkConfig standing;
   standing.scenario = "stand";
   standing.duration = 2.0;
-  standing.controller.gait = "static";
+  standing.controller.gait = ocp::GaitType::Static;
   EXPECT_FALSE(walk(standing, "gait-static").fell);
   // static keeps every foot down: refused for a moving reference, before anything runs
   WalkConfig moving;
-  moving.controller.gait = "static";
+  moving.controller.gait = ocp::GaitType::Static;
   try {
     moving.validate();
     FAIL() << "static gait on the forward scenario was accepted";
@@ -600,9 +600,9 @@ TEST(WalkConfig, NonFiniteAndOutOfRangeNumbersAreRefusedNamingTheKey) {
 TEST(ClosedLoop, TheKinematicLimitIsMeasuredOnBulletsFeetAndTheHardLimitHoldsThemCloser) {
   WalkConfig config = custom({{0.0, 0.0, 0.0, 0.0}, {2.0, 1.0, 0.0, 0.0}, {5.0, 1.0, 0.0, 0.0}, {7.0, 0.0, 0.0, 0.0}});
   config.controller.ocp.kinematicLimit = 0.205;
-  config.controller.solver = "ddp";
+  config.controller.solver = wbc::Solver::Ddp;
   const WalkSummary penalty = walk(config, "tight-kinematic-ddp");
-  config.controller.solver = "ipopt";
+  config.controller.solver = wbc::Solver::Ipopt;
   const WalkSummary hard = walk(config, "tight-kinematic-ipopt");
   ASSERT_FALSE(penalty.fell || hard.fell);
   std::printf("applied kinematic violation at d_lim 0.205 m: DDP %.4f, Ipopt %.4f m² (planned %.4f, %.4f)\n",

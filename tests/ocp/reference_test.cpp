@@ -69,8 +69,8 @@ TEST(FootstepHeuristic, FeetLandUnderTheShouldersAtRestAndAheadWhenMoving) {
   // and ½ √(h/g) in the code form.
   for (const char* form : {"paper", "code"}) {
     OcpConfig c;
-    c.heuristic = form;
-    const bool paper = c.heuristic == "paper";
+    c.heuristic = robot::config::fromName<Heuristic>(form, "heuristic");
+    const bool paper = c.heuristic == Heuristic::Paper;
     const double crossGain = (paper ? 1.0 : 0.5) * std::sqrt(h / soloConstants().gravity);
     const Twist2d vref{0.5, 0.0, 0.4};
     const Vector3 vMeasured(0.3, 0.1, 0.0);
@@ -116,7 +116,7 @@ TEST(FootstepHeuristic, TheMpcTakesEquationElevensHeightFromTheMeasuredState) {
   GaitSchedule gait(GaitType::Trot);
   auto foothold = [&](const char* form, double height) {
     OcpConfig c;
-    c.heuristic = form;
+    c.heuristic = robot::config::fromName<Heuristic>(form, "heuristic");
     const CentroidalFormulation f(c, soloConstants(), Variant::Nonlinear);
     Horizon h;
     in.x0[2] = height;

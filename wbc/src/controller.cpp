@@ -38,27 +38,14 @@ const char* toString(PlanSource s) {
 namespace {
 // The DDP backup's declared worst-case time when it is solved before an Ipopt primary (else 0).
 double backupFirstSeconds(const ControllerConfig& c) {
-  return c.solver == "ipopt" && c.fallback && c.ipoptStart == "ddp" ? c.ddp.timeModel.seconds(c.ddp.maxIterations) : 0.0;
+  return c.solver == Solver::Ipopt && c.fallback && c.ipoptStart == IpoptStart::Ddp ? c.ddp.timeModel.seconds(c.ddp.maxIterations)
+                                                                                    : 0.0;
 }
 }  // namespace
 
 void ControllerConfig::validate() const {
   using robot::config::require;
-  auto named = [](const char* key, const std::string& value, auto parse) {
-    try {
-      (void)parse(value);
-    } catch (const std::invalid_argument& e) {
-      throw robot::config::ConfigError("key '" + std::string(key) + "' = " + value + ": " + e.what());
-    }
-  };
-  named("variant", variant, ocp::parseVariant);
-  named("gait", gait, ocp::parseGait);
-  named("timing", timing, ocp::parseSolveClock);
-  require(solver == "ddp" || solver == "ipopt", "solver", solver, "'ddp' or 'ipopt'");
-  require(mpcMode == "sync" || mpcMode == "thread", "mpc_mode", mpcMode, "'sync' or 'thread'");
-  require(mpcState == "base" || mpcState == "com", "mpc_state", mpcState, "'base' or 'com'");
   require(mpcBudget > 0.0 && mpcBudget <= 10.0, "mpc_budget", mpcBudget, "in (0, 10] s");
-  require(ipoptStart == "ddp" || ipoptStart == "own", "ipopt_start", ipoptStart, "'ddp' or 'own'");
   require(mpcBudget > backupFirstSeconds(*this), "mpc_budget", mpcBudget,
           "above the DDP's declared worst case (ddp.time_model at ddp.max_iterations), solved first with ipopt_start: ddp");
   require(kp >= 0.0 && kp <= 1e3, "kp", kp, "in [0, 1000] N·m/rad");
@@ -100,13 +87,13 @@ ocp::IpoptSettings primarySettings(const ControllerConfig& c) {
 }  // namespace
 
 struct Controller::Impl {
-  Impl(const robot::Model& m, const ControllerConfig& c, ocp::VelocityProfile p)
+  Impl(const robot::Model& m, const ControllerConfig& c, ocp::VelocityProfile p, const SolverFactory& solvers)
       : model(m),
         config(c),
         profile(std::move(p)),
         constants(ocp::RobotConstants::fromModel(m, robot::solo12::qInit())),
-        formulation(c.ocp, constants, ocp::parseVariant(c.variant)),
-        gait(ocp::parseGait(c.gait), c.ocp.horizon),
+        formulation(c.ocp, constants, c.variant),
+        gait(c.gait, c.ocp.horizon),
         estimator(m, c.estimator),
         wbc(m, c.wbc),
         data(m),
@@ -117,19 +104,16 @@ struct Controller::Impl {
         standingTau(robot::solo12::standingTorques(m, robot::solo12::qInit())),
         rng(static_cast<unsigned>(c.faults.seed)),
         backupRng(static_cast<unsigned>(c.faults.seed) + 1000003u) {
-    const ocp::SolveClock clock = ocp::parseSolveClock(c.timing);
     dtControl = c.estimator.dt;
     ticksPerNode = static_cast<int>(std::lround(c.ocp.dt / dtControl));
     holdTicks = static_cast<long>(std::lround(c.hold / dtControl));
-    wallClock = clock == ocp::SolveClock::Wall;
-    if (c.solver == "ipopt") {
-      primary = std::make_unique<ocp::IpoptMpc>(formulation, primarySettings(c), clock);
-      if (c.fallback) backup = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
-    } else {
-      primary = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
-    }
+    wallClock = c.timing == ocp::SolveClock::Wall;
+    Solvers s = solvers(formulation);
+    primary = std::move(s.primary);
+    backup = std::move(s.backup);
+    if (!primary) throw std::invalid_argument("Controller: no primary MPC");
     velocityRing.assign(static_cast<std::size_t>(gait.nodesPerPeriod() * ticksPerNode), Vector3::Zero());
-    if (c.mpcMode == "thread") worker = std::thread([this] { work(); });
+    if (c.mpcMode == MpcMode::Thread) worker = std::thread([this] { work(); });
   }
 
   ~Impl() {
@@ -149,17 +133,17 @@ struct Controller::Impl {
   void solveChain(const ocp::MpcInput& in, const ocp::GaitSchedule& g, ocp::MpcSolution& out, MpcRecord& rec) {
     const bool faultsOn = rec.time >= config.faults.start;
     rec.injected = faultsOn && config.faults.fraction > 0.0 && uniform(rng) < config.faults.fraction;
-    const bool injectFailure = rec.injected && config.faults.mode == "fail";
+    const bool injectFailure = rec.injected && config.faults.mode == FaultMode::Fail;
     const ocp::MpcSolution* b = nullptr;
     if (backup) {  // (drawn before the solves: the same sequence whichever solves first)
       rec.backupInjected = faultsOn && config.faults.backupFraction > 0.0 && uniform(backupRng) < config.faults.backupFraction;
     }
-    const bool seedFirst = backup && config.ipoptStart == "ddp";
+    const bool seedFirst = backup && config.ipoptStart == IpoptStart::Ddp;
     if (seedFirst) {
       b = &solveBackup(in, g, rec);
       // a plan that meets every hard constraint (else Ipopt's own start is the better one)
       if (!rec.backupInjected && !injectFailure && ocp::meetsHardConstraints(formulation, *b)) {
-        static_cast<ocp::IpoptMpc&>(*primary).seed(*b);
+        primary->seed(*b);
       }
     }
     const auto t0 = Clock::now();
@@ -247,6 +231,7 @@ struct Controller::Impl {
   long holdTicks = 0, tick = 0;
   int node = -1;
   Contacts previousContacts{true, true, true, true};
+  FootVectors feetNow{};  // foot positions in W from the estimate (walking and hold)
   std::vector<Vector3> velocityRing;
   std::size_t ringPos = 0, ringCount = 0;
   Vector3 velocitySum = Vector3::Zero();
@@ -271,10 +256,26 @@ struct Controller::Impl {
   MpcRecord resultRecord;
 };
 
+Controller::Solvers Controller::configuredSolvers(const ControllerConfig& c, const ocp::CentroidalFormulation& formulation) {
+  Solvers s;
+  if (c.solver == Solver::Ipopt) {
+    s.primary = std::make_unique<ocp::IpoptMpc>(formulation, primarySettings(c), c.timing);
+    if (c.fallback) s.backup = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
+  } else {
+    s.primary = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
+  }
+  return s;
+}
+
 Controller::Controller(const robot::Model& model, const ControllerConfig& config, ocp::VelocityProfile profile)
+    : Controller(model, config, std::move(profile),
+                 [&config](const ocp::CentroidalFormulation& f) { return configuredSolvers(config, f); }) {}
+
+Controller::Controller(const robot::Model& model, const ControllerConfig& config, ocp::VelocityProfile profile,
+                       const SolverFactory& solvers)
     : config_(config) {
   config_.validate();
-  impl_ = std::make_unique<Impl>(model, config_, std::move(profile));
+  impl_ = std::make_unique<Impl>(model, config_, std::move(profile), solvers);
   mpcLog_.reserve(static_cast<std::size_t>((config_.hold + impl_->profile.duration()) / config_.ocp.dt) + 16);
 }
 
@@ -282,6 +283,8 @@ Controller::~Controller() = default;
 
 std::string Controller::mpcName() const { return impl_->primary->name(); }
 
+// One tick, as its phases. A phase that finds a fault enters the damping mode, and the later phases
+// then do nothing but send the damping command.
 void Controller::step(robot::RobotInterface& robotInterface) {
   Impl& m = *impl_;
   if (m.tick == 0 && std::abs(robotInterface.controlPeriod() - m.dtControl) > 1e-12) {
@@ -289,34 +292,55 @@ void Controller::step(robot::RobotInterface& robotInterface) {
                                 " s differs from estimator.dt = " + std::to_string(m.dtControl) + " s");
   }
   const robot::SensorData& sensors = robotInterface.read();
-  TickRecord& r = record_;
-  r.time = static_cast<double>(m.tick) * m.dtControl;
   const long walkTick = m.tick - m.holdTicks;
-  r.walkTime = static_cast<double>(walkTick) * m.dtControl;
-  auto enterDamping = [&](const std::string& why) {
-    if (r.mode != Mode::Damping) stats_.dampingReason = why;
-    r.mode = Mode::Damping;
-  };
+  record_.time = static_cast<double>(m.tick) * m.dtControl;
+  record_.walkTime = static_cast<double>(walkTick) * m.dtControl;
   if (!finite(sensors)) enterDamping("non-finite sensor reading");
-  FootVectors feetNow{};  // foot positions in W from the estimate (walking and hold)
-  if (r.mode != Mode::Damping) r.mode = walkTick < 0 ? Mode::Hold : Mode::Walk;
+  const bool newNode = schedule(walkTick);  // the mode, the gait's node and contacts
+  estimate(sensors);                        // the base state from the IMU and the stance legs
+  guardJoints(sensors);                     // joint ranges and speeds
+  if (record_.mode != Mode::Damping) {
+    prepareMpcInput(newNode);               // the MPC's state point, the feet, the reference
+    plan(newNode);                          // request an MPC update, take up a finished one
+  }
+  act(walkTick);                            // the command of the mode: WBC on the plan, the start-up PD
+  guardCommand();                           // the feed-forward limit; damping overrides the command
+  m.previousContacts = record_.contacts;
+  robotInterface.send(record_.command);
+  ++m.tick;
+}
 
-  // gait: a new node every dt_mpc of walking time
+void Controller::enterDamping(const std::string& why) {
+  if (record_.mode != Mode::Damping) stats_.dampingReason = why;
+  record_.mode = Mode::Damping;
+}
+
+bool Controller::schedule(long walkTick) {
+  Impl& m = *impl_;
+  TickRecord& r = record_;
+  if (r.mode != Mode::Damping) r.mode = walkTick < 0 ? Mode::Hold : Mode::Walk;
+  // a new node every dt_mpc of walking time
   const bool newNode = r.mode == Mode::Walk && walkTick % m.ticksPerNode == 0;
   if (newNode) {
     m.node = static_cast<int>(walkTick / m.ticksPerNode);
     if (m.node > 0) m.gait.roll();
   }
   r.contacts = r.mode == Mode::Walk ? m.gait.at(0) : Contacts{true, true, true, true};
+  return newNode;
+}
 
-  // estimator (contacts from the gait) and the kinematics of the estimate
+void Controller::estimate(const robot::SensorData& sensors) {
+  Impl& m = *impl_;
+  TickRecord& r = record_;
+  m.feetNow = FootVectors{};
+  // the estimator takes its contacts from the gait
   if (m.tick == 0) m.estimator.reset(sensors, r.contacts);
   if (r.mode != Mode::Damping) r.estimate = m.estimator.update(sensors, r.contacts);
-  const robot::BaseEstimate& est = r.estimate;
-  if (!est.q.allFinite() || !est.v.allFinite()) enterDamping("non-finite state estimate");
+  if (!r.estimate.q.allFinite() || !r.estimate.v.allFinite()) enterDamping("non-finite state estimate");
+}
 
-  // safety on the measured joints
-  for (int j = 0; j < 12 && r.mode != Mode::Damping; ++j) {
+void Controller::guardJoints(const robot::SensorData& sensors) {
+  for (int j = 0; j < 12 && record_.mode != Mode::Damping; ++j) {
     const int k = j % 3;
     if (sensors.q[j] < config_.safety.lower[k] || sensors.q[j] > config_.safety.upper[k]) {
       enterDamping("joint " + std::to_string(j) + " at " + std::to_string(sensors.q[j]) + " rad, outside its safety range");
@@ -324,104 +348,122 @@ void Controller::step(robot::RobotInterface& robotInterface) {
       enterDamping("joint " + std::to_string(j) + " at " + std::to_string(sensors.v[j]) + " rad/s");
     }
   }
+}
 
-  if (r.mode != Mode::Damping) {
-    // the MPC's state point (mpc_state) and the feet in the odometry frame
-    const robot::Matrix3 R = est.orientation.toRotationMatrix();
-    Vector3 com, vcom;
-    if (config_.mpcState == "base") {
-      const Vector3 offset = R * m.constants.comInBase;
-      com = est.q.head<3>() + offset;
-      vcom = est.linearVelocityWorld + (R * est.angularVelocity).cross(offset);
+void Controller::prepareMpcInput(bool newNode) {
+  Impl& m = *impl_;
+  TickRecord& r = record_;
+  const robot::BaseEstimate& est = r.estimate;
+  // the MPC's state point (mpc_state) and the feet in the odometry frame
+  const robot::Matrix3 R = est.orientation.toRotationMatrix();
+  Vector3 com, vcom;
+  if (config_.mpcState == MpcState::Base) {
+    const Vector3 offset = R * m.constants.comInBase;
+    com = est.q.head<3>() + offset;
+    vcom = est.linearVelocityWorld + (R * est.angularVelocity).cross(offset);
+  } else {
+    const robot::Matrix3X& Jcom = robot::jacobianCenterOfMass(m.model, m.data, est.q);
+    com = m.data.com;
+    vcom = Jcom * est.v;
+  }
+  robot::forwardKinematics(m.model, m.data, est.q);
+  for (int i = 0; i < 4; ++i) m.feetNow[i] = m.data.oMf[m.feet[i]].p;
+  // velocity averaged over one gait period, for the footstep heuristic
+  m.velocitySum += vcom - m.velocityRing[m.ringPos];
+  m.velocityRing[m.ringPos] = vcom;
+  m.ringPos = (m.ringPos + 1) % m.velocityRing.size();
+  m.ringCount = std::min(m.ringCount + 1, m.velocityRing.size());
+  r.reference = m.profile.at(std::max(0.0, r.walkTime));
+  if (!newNode) return;
+  ocp::MpcInput& in = m.input;
+  in.x0 << com, est.rpy, vcom, R * est.angularVelocity;
+  in.feet = m.feetNow;
+  in.velocity = m.velocitySum / static_cast<double>(m.ringCount);
+  in.velocity.z() = 0.0;
+  in.reference = r.reference;
+  in.height = m.constants.comHeight;
+}
+
+void Controller::plan(bool newNode) {
+  Impl& m = *impl_;
+  TickRecord& r = record_;
+  if (newNode) {
+    ++stats_.mpcUpdates;
+    if (config_.mpcMode == MpcMode::Sync) {
+      MpcRecord rec;
+      rec.time = rec.available = r.time;
+      m.solveChain(m.input, m.gait, m.scratch, rec);
+      if (rec.source != PlanSource::None) {
+        std::swap(m.plan, m.scratch);
+        m.planNode = m.node;
+      }
+      account(rec);
     } else {
-      const robot::Matrix3X& Jcom = robot::jacobianCenterOfMass(m.model, m.data, est.q);
-      com = m.data.com;
-      vcom = Jcom * est.v;
-    }
-    robot::forwardKinematics(m.model, m.data, est.q);
-    for (int i = 0; i < 4; ++i) feetNow[i] = m.data.oMf[m.feet[i]].p;
-    // velocity averaged over one gait period, for the footstep heuristic
-    m.velocitySum += vcom - m.velocityRing[m.ringPos];
-    m.velocityRing[m.ringPos] = vcom;
-    m.ringPos = (m.ringPos + 1) % m.velocityRing.size();
-    m.ringCount = std::min(m.ringCount + 1, m.velocityRing.size());
-    r.reference = m.profile.at(std::max(0.0, r.walkTime));
-
-    if (newNode) {
-      ocp::MpcInput& in = m.input;
-      in.x0 << com, est.rpy, vcom, R * est.angularVelocity;
-      in.feet = feetNow;
-      in.velocity = m.velocitySum / static_cast<double>(m.ringCount);
-      in.velocity.z() = 0.0;
-      in.reference = r.reference;
-      in.height = m.constants.comHeight;
-      ++stats_.mpcUpdates;
-      if (config_.mpcMode == "sync") {
-        MpcRecord rec;
-        rec.time = rec.available = r.time;
-        m.solveChain(in, m.gait, m.scratch, rec);
-        if (rec.source != PlanSource::None) {
-          std::swap(m.plan, m.scratch);
-          m.planNode = m.node;
-        }
-        account(rec);
-      } else {
-        std::unique_lock<std::mutex> lock(m.mutex);
-        if (m.inFlight) {
-          ++stats_.skippedUpdates;
-        } else {
-          m.jobInput = in;
-          m.jobGait = m.gait;
-          m.jobNode = m.node;
-          m.jobTime = r.time;
-          m.jobPending = m.inFlight = true;
-          m.requestTick = m.tick;
-          m.cv.notify_all();
-          // the first plan is waited for in simulation; on the wall clock the tick never blocks (the
-          // robot holds its stance until the plan arrives, below)
-          if (m.planNode < 0 && !m.wallClock) m.cv.wait(lock, [&m] { return m.resultReady; });
-        }
-      }
-    }
-    std::unique_lock<std::mutex> lock(m.mutex, std::defer_lock);
-    // on the wall clock the tick never waits for the MPC thread (which has the normal scheduler's
-    // priority, so a lock it holds could be held up): a busy lock is tried again at the next tick
-    if (config_.mpcMode == "thread" && m.inFlight && (m.wallClock ? lock.try_lock() : (lock.lock(), true))) {
-      bool takeUp = m.resultReady;
-      if (!m.wallClock && m.planNode >= 0) {
-        // model timing: the plan arrives when its modelled compute time (primary, then backup) has passed
-        if (m.tick > m.requestTick) m.cv.wait(lock, [&m] { return m.resultReady; });
-        const double busySeconds = m.resultRecord.primaryModelSeconds + m.resultRecord.backupModelSeconds;
-        const long delay = std::max(1L, static_cast<long>(std::ceil(busySeconds / m.dtControl - 1e-9)));
-        takeUp = m.resultReady && m.tick >= m.requestTick + delay;
-      }
-      if (takeUp) {
-        m.resultReady = false;
-        m.inFlight = false;
-        m.resultRecord.available = r.time;
-        if (m.resultRecord.source != PlanSource::None) {
-          std::swap(m.plan, m.result);
-          m.planNode = m.resultNode;
-        }
-        const MpcRecord rec = m.resultRecord;
-        lock.unlock();
-        account(rec);
-      }
-    }
-
-    if (r.mode == Mode::Walk) {
-      r.planAge = m.planNode < 0 ? -1 : m.node - m.planNode;
-      if (r.planAge < 0 && m.inFlight && m.node < config_.ocp.horizon) {
-        r.mode = Mode::Hold;  // the first plan is being solved (wall clock): stand, every foot down
-        r.contacts = {true, true, true, true};
-        ++stats_.firstPlanTicks;
-      } else if (r.planAge < 0 || r.planAge >= config_.ocp.horizon) {
-        ++stats_.planExhausted;
-        enterDamping("no valid MPC plan for " + std::to_string(config_.ocp.dt * (r.planAge < 0 ? 0 : r.planAge)) + " s");
-      }
+      dispatch();
     }
   }
+  if (config_.mpcMode == MpcMode::Thread && m.inFlight) takeUp();
+  if (r.mode != Mode::Walk) return;
+  r.planAge = m.planNode < 0 ? -1 : m.node - m.planNode;
+  if (r.planAge < 0 && m.inFlight && m.node < config_.ocp.horizon) {
+    r.mode = Mode::Hold;  // the first plan is being solved (wall clock): stand, every foot down
+    r.contacts = {true, true, true, true};
+    ++stats_.firstPlanTicks;
+  } else if (r.planAge < 0 || r.planAge >= config_.ocp.horizon) {
+    ++stats_.planExhausted;
+    enterDamping("no valid MPC plan for " + std::to_string(config_.ocp.dt * (r.planAge < 0 ? 0 : r.planAge)) + " s");
+  }
+}
 
+void Controller::dispatch() {
+  Impl& m = *impl_;
+  std::unique_lock<std::mutex> lock(m.mutex);
+  if (m.inFlight) {
+    ++stats_.skippedUpdates;
+    return;
+  }
+  m.jobInput = m.input;
+  m.jobGait = m.gait;
+  m.jobNode = m.node;
+  m.jobTime = record_.time;
+  m.jobPending = m.inFlight = true;
+  m.requestTick = m.tick;
+  m.cv.notify_all();
+  // the first plan is waited for in simulation; on the wall clock the tick never blocks (the robot holds
+  // its stance until the plan arrives, in plan())
+  if (m.planNode < 0 && !m.wallClock) m.cv.wait(lock, [&m] { return m.resultReady; });
+}
+
+void Controller::takeUp() {
+  Impl& m = *impl_;
+  std::unique_lock<std::mutex> lock(m.mutex, std::defer_lock);
+  // on the wall clock the tick never waits for the MPC thread (which has the normal scheduler's priority,
+  // so a lock it holds could be held up): a busy lock is tried again at the next tick
+  if (m.wallClock ? !lock.try_lock() : (lock.lock(), false)) return;
+  bool ready = m.resultReady;
+  if (!m.wallClock && m.planNode >= 0) {
+    // model timing: the plan arrives when its modelled compute time (primary, then backup) has passed
+    if (m.tick > m.requestTick) m.cv.wait(lock, [&m] { return m.resultReady; });
+    const double busySeconds = m.resultRecord.primaryModelSeconds + m.resultRecord.backupModelSeconds;
+    const long delay = std::max(1L, static_cast<long>(std::ceil(busySeconds / m.dtControl - 1e-9)));
+    ready = m.resultReady && m.tick >= m.requestTick + delay;
+  }
+  if (!ready) return;
+  m.resultReady = false;
+  m.inFlight = false;
+  m.resultRecord.available = record_.time;
+  if (m.resultRecord.source != PlanSource::None) {
+    std::swap(m.plan, m.result);
+    m.planNode = m.resultNode;
+  }
+  const MpcRecord rec = m.resultRecord;
+  lock.unlock();
+  account(rec);
+}
+
+void Controller::act(long walkTick) {
+  Impl& m = *impl_;
+  TickRecord& r = record_;
   JointCommand& cmd = r.command;
   if (r.mode == Mode::Walk) {
     const int age = r.planAge;
@@ -436,7 +478,7 @@ void Controller::step(robot::RobotInterface& robotInterface) {
       int elapsed = 0;  // swing nodes before this one
       while (elapsed < m.gait.nodesPerPeriod() && !m.gait.at(m.gait.nodesPerPeriod() - 1 - elapsed)[i]) ++elapsed;
       const double duration = m.gait.phaseLength(i, 0) * config_.ocp.dt;
-      if (m.previousContacts[i]) m.swing[i].start(feetNow[i], duration);
+      if (m.previousContacts[i]) m.swing[i].start(m.feetNow[i], duration);
       // the foothold of the plan at this foot's touchdown (during the swing the plan's state keeps the old one)
       std::size_t touchdown = static_cast<std::size_t>(age);
       while (touchdown + 1 < m.plan.contacts.size() && !m.plan.contacts[touchdown][i]) ++touchdown;
@@ -446,7 +488,7 @@ void Controller::step(robot::RobotInterface& robotInterface) {
       in.feetVelocity[i] = m.swing[i].velocity();
       in.feetAcceleration[i] = m.swing[i].acceleration();
     }
-    const WbcOutput& out = m.wbc.update(est.q, est.v, in);
+    const WbcOutput& out = m.wbc.update(r.estimate.q, r.estimate.v, in);
     r.feet = m.wbc.feetPosition();
     for (int i = 0; i < 4; ++i) r.feetTarget[i] = r.contacts[i] ? r.feet[i] : in.feetPosition[i];
     if (out.qpStatus != QpStatus::Optimal) ++stats_.qpFailures;
@@ -459,10 +501,6 @@ void Controller::step(robot::RobotInterface& robotInterface) {
     cmd.tau = out.tau;
     cmd.kp.setConstant(config_.kp);
     cmd.kd.setConstant(config_.kd);
-    const double peak = out.tau.cwiseAbs().maxCoeff();
-    if (!(peak <= config_.safety.maxFeedForward)) {
-      enterDamping("feed-forward torque " + std::to_string(peak) + " N·m over the limit");
-    }
   } else if (r.mode == Mode::Hold) {
     const double ramp = m.holdTicks > 0 ? std::min(1.0, static_cast<double>(m.tick + 1) / static_cast<double>(m.holdTicks)) : 1.0;
     cmd.q = m.qInit;
@@ -470,20 +508,25 @@ void Controller::step(robot::RobotInterface& robotInterface) {
     cmd.tau = ramp * m.standingTau;
     cmd.kp.setConstant(config_.kp);
     cmd.kd.setConstant(config_.kd);
-    r.feet = r.feetTarget = feetNow;  // standing: every foot is its own target
+    r.feet = r.feetTarget = m.feetNow;  // standing: every foot is its own target
+  }
+}
+
+void Controller::guardCommand() {
+  TickRecord& r = record_;
+  if (r.mode == Mode::Walk) {
+    const double peak = r.command.tau.cwiseAbs().maxCoeff();
+    if (!(peak <= config_.safety.maxFeedForward)) enterDamping("feed-forward torque " + std::to_string(peak) + " N·m over the limit");
   }
   if (r.mode != Mode::Walk) {  // no MPC plan or WBC solve at this tick
     r.mpcForces = r.forces = r.compensation = constantFeet(NAN);
     r.qpStatus = QpStatus::Optimal;
   }
   if (r.mode == Mode::Damping) {
-    cmd = JointCommand::damping(config_.safety.dampingKd);
+    r.command = JointCommand::damping(config_.safety.dampingKd);
     r.planAge = -1;
     r.feet = r.feetTarget = constantFeet(NAN);
   }
-  m.previousContacts = r.contacts;
-  robotInterface.send(cmd);
-  ++m.tick;
 }
 
 void Controller::account(const MpcRecord& rec) {

@@ -1,6 +1,7 @@
 #pragma once
 // solo12_run: the walking controller on the wall clock at 1 kHz against a robot over the network (a
 // Solo-12 board or solo12_board_emulator), written to a run folder like solo12_walk's.
+#include <array>
 #include <atomic>
 #include <functional>
 #include <string>
@@ -9,6 +10,7 @@
 #include "ocp/reference.hpp"
 #include "robot/realtime.hpp"
 #include "robot/udp_robot.hpp"
+#include "experiments/walk.hpp"
 #include "wbc/controller.hpp"
 
 namespace experiments {
@@ -44,8 +46,8 @@ struct RunConfig {
 
   static wbc::ControllerConfig realTimeController() {
     wbc::ControllerConfig c;
-    c.mpcMode = "thread";
-    c.timing = "wall";
+    c.mpcMode = wbc::MpcMode::Thread;
+    c.timing = ocp::SolveClock::Wall;
     return c;
   }
   template <class V>
@@ -83,7 +85,9 @@ struct RunSummary {
   long watchdogFired = 0;          ///< episodes of the control thread silent over realtime.watchdog
   long droppedRows = 0;            ///< time-series rows the logging thread could not keep up with
   double solveMedian = 0.0, solveP99 = 0.0;  ///< primary MPC solve wall time (s)
-  double rmsForward = 0.0;         ///< estimated v_x − reference, RMS over the walk (m/s)
+  /// v_x, v_y, ω_z tracking as in a simulated walk (TrackingMetrics: the same definition), from the estimate
+  std::array<ComponentTracking, 3> tracking;
+  double rmsForward = 0.0;         ///< tracking[0].rmsHold: the estimated v_x's RMS error in its hold phase (m/s)
   wbc::ControllerStats stats;
 };
 
@@ -94,7 +98,8 @@ inline constexpr int kHistogramBins = 300;       ///< 0–3 ms
 /// monotonic clock with absolute sleeps: each tick reads the newest sensor packet, computes (the MPC in
 /// the controller's own thread, its plan taken up without blocking) and sends the command. Writes
 /// `outDir`: config.yaml, metadata.json, timeseries.csv (by a logging thread, flushed every second),
-/// mpc.csv, summary.json, tick_timing.csv (the period histogram) and tick_jitter.svg. A link silent over
+/// mpc.csv, summary.json, tick_timing.csv (each tick's wall-clock timing), tick_histogram.csv (the period
+/// histogram) and tick_jitter.svg. A link silent over
 /// link.link_timeout, the controller's damping mode, a stop request or an error ends the run: the
 /// board is disabled (it damps), the files are completed, and the error is rethrown (damping is
 /// reported, not thrown).

@@ -32,6 +32,9 @@ struct WalkConfig {
   /// every foothold free); the walk then takes the plan's velocities (heading frame, every 0.2 s) as its
   /// reference, and the summary reports how far the robot's path strays from the planned one.
   std::string offlineScenario = "forward";
+  /// With scenario "offline": a plan saved by solo12_offline_trajectory (its trajectory.csv, planned for
+  /// offline_scenario) walked instead of planning now; empty: plan now.
+  std::string offlinePlan;
   std::vector<ocp::VelocityProfile::Knot> knots;  ///< the reference of a custom scenario
   double timeScale = 1.0;     ///< knot times × this (a short version of a scenario: < 1)
   double duration = 0.0;      ///< s of walking; 0: the scenario's own (last knot + 1 s)
@@ -49,6 +52,7 @@ struct WalkConfig {
     v("scenario", scenario);
     v("knots", knots);
     v("offline_scenario", offlineScenario);
+    v("offline_plan", offlinePlan);
     v("time_scale", timeScale);
     v("duration", duration);
     v("controller", controller);

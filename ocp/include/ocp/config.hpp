@@ -20,6 +20,9 @@ enum class Variant {
 Variant parseVariant(const std::string& name);  ///< "linear", "nonlinear", "footsteps"; throws naming the value
 std::string variantName(Variant v);
 
+/// The footstep heuristic's form (eq. 11): the authors' code, or the paper as printed (docs/wbc.md).
+enum class Heuristic { Code, Paper };
+
 /// Defaults in ocp/configs/default.yaml (kept equal by a test).
 /// Every parameter of the centroidal OCP (the paper's values by default; `../shared` is not read: the
 /// values are written here). Units SI; forces in N.
@@ -35,7 +38,7 @@ struct OcpConfig {
   double frictionWeight = 10.0;   ///< DDP penalty on the friction pyramid and f_z bounds (N⁻²); not from the paper
   double kinematicWeight = 1.5;   ///< DDP penalty on the kinematic limit (the authors' value)
   double footholdWeight = 0.5;    ///< ℓ_r, footstep variant (m⁻²); not given by the paper
-  std::string heuristic = "code";  ///< code: the authors' form (T_stance/2, ½√(h/g), h the reference) | paper: eq. 11 as printed (T_swing/2, √(h/g), h measured); docs/wbc.md
+  Heuristic heuristic = Heuristic::Code;  ///< code: the authors' form (T_stance/2, ½√(h/g), h the reference) | paper: eq. 11 as printed (T_swing/2, √(h/g), h measured); docs/wbc.md
   double heuristicGain = 0.03;    ///< k of the footstep heuristic (eq. 11)
   double heuristicClamp = 0.25;   ///< |foothold − shoulder| bound of the heuristic per axis (m)
   double footholdHeight = 0.0155; ///< z of a foothold: the foot frame (sphere centre) on flat ground (m)
@@ -63,7 +66,6 @@ struct OcpConfig {
     require(horizon >= 2 && horizon <= 2000, "horizon", horizon, "in [2, 2000]");
     require(mu > 0.0 && std::isfinite(mu), "mu", mu, "> 0");
     require(fzMin >= 0.0 && fzMin < fzMax, "fz_min", fzMin, ">= 0 and below fz_max");
-    require(heuristic == "paper" || heuristic == "code", "heuristic", heuristic, "'paper' or 'code'");
     require(kinematicLimit > 0.0, "kinematic_limit", kinematicLimit, "> 0");
     require((stateWeights.array() >= 0.0).all(), "state_weights", "all >= 0");
     for (auto [k, w] : {std::pair{"force_weight", forceWeight}, {"friction_weight", frictionWeight},
@@ -117,3 +119,19 @@ struct RobotConstants {
 };
 
 }  // namespace ocp
+
+template <>
+struct robot::config::EnumNames<ocp::Variant> {
+  static constexpr std::pair<ocp::Variant, const char*> table[] = {
+      {ocp::Variant::Linear, "linear"}, {ocp::Variant::Nonlinear, "nonlinear"}, {ocp::Variant::Footsteps, "footsteps"}};
+};
+template <>
+struct robot::config::EnumNames<ocp::Heuristic> {
+  static constexpr std::pair<ocp::Heuristic, const char*> table[] = {{ocp::Heuristic::Code, "code"},
+                                                                    {ocp::Heuristic::Paper, "paper"}};
+};
+template <>
+struct robot::config::EnumNames<ocp::SolveClock> {
+  static constexpr std::pair<ocp::SolveClock, const char*> table[] = {{ocp::SolveClock::Model, "model"},
+                                                                     {ocp::SolveClock::Wall, "wall"}};
+};

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "ocp/types.hpp"
+#include "robot/config.hpp"
 
 namespace ocp {
 
@@ -36,3 +37,9 @@ class GaitSchedule {
 };
 
 }  // namespace ocp
+
+template <>
+struct robot::config::EnumNames<ocp::GaitType> {
+  static constexpr std::pair<ocp::GaitType, const char*> table[] = {
+      {ocp::GaitType::Static, "static"}, {ocp::GaitType::Trot, "trot"}, {ocp::GaitType::Walk, "walk"}};
+};

@@ -126,7 +126,7 @@ class IpoptMpc final : public CentroidalMpc {
   /// hard constraint is close to Ipopt's optimum and consistent with x0: ~2 iterations instead of the
   /// warm start's ~3 (the reference's 13–17); one that violates them can cost more than the reference.
   /// Used by the next update only. Throws std::invalid_argument for a plan of another horizon.
-  void seed(const MpcSolution& plan);
+  void seed(const MpcSolution& plan) override;
   /// Ipopt's final barrier parameter of the last solve.
   double lastMu() const;
   /// Where the last solve's time went, by Ipopt's own timers (wall-clock s): the whole algorithm, the

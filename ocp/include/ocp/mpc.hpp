@@ -57,6 +57,9 @@ class CentroidalMpc {
   virtual const MpcSolution& update(const MpcInput& input, const GaitSchedule& gait) = 0;
   virtual void reset() = 0;  ///< forget the warm start
   virtual std::string name() const = 0;
+  /// Start the next update from `plan` (another solver's plan of the same update: IpoptMpc::seed); a
+  /// solver that cannot use it ignores it.
+  virtual void seed(const MpcSolution& plan) { (void)plan; }
 };
 
 /// The paper's MPC: the penalty form of the OCP solved by our FDDP, warm-started from the previous

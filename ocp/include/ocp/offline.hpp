@@ -28,4 +28,9 @@ OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProf
 /// metadata.json (status, sizes, timing, the command that made it) into `directory` (created).
 void writeTrajectory(const OfflineTrajectory& t, const std::string& directory, const std::string& command);
 
+/// Reads a trajectory.csv written by writeTrajectory (the columns exactly as it writes them, at least two
+/// rows, Δt from the t column, constant to 1e-9 s): the plan's states, references, forces, footholds and
+/// contacts, `ok` and status "read from file". An error names the file, the line and the problem.
+OfflineTrajectory readTrajectory(const std::string& csvPath);
+
 }  // namespace ocp

@@ -4,6 +4,7 @@
 // with the start-up, the safety checks and the fallback chain of the hardware runs.
 #include <array>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,9 @@ struct SafetyConfig {
   }
 };
 
+/// What an injected fault does to a primary solve.
+enum class FaultMode { Fail, Late };
+
 /// Makes a fraction of the primary MPC solves fail ("fail": not solved, status "injected failure") or
 /// run late ("late": solved, then taken to last 1.25 × the budget: held that long on the wall clock),
 /// drawn from a seeded generator.
@@ -49,7 +53,7 @@ struct SafetyConfig {
 /// Nothing is injected before `start` (controller time, s).
 struct FaultConfig {
   double fraction = 0.0;
-  std::string mode = "fail";
+  FaultMode mode = FaultMode::Fail;
   int seed = 1;
   double backupFraction = 0.0;
   double start = 0.0;
@@ -64,34 +68,43 @@ struct FaultConfig {
   }
   void validate() const {
     robot::config::require(fraction >= 0.0 && fraction <= 1.0, "fraction", fraction, "in [0, 1]");
-    robot::config::require(mode == "fail" || mode == "late", "mode", mode, "'fail' or 'late'");
     robot::config::require(backupFraction >= 0.0 && backupFraction <= 1.0, "backup_fraction", backupFraction, "in [0, 1]");
     robot::config::require(start >= 0.0 && start <= 3600.0, "start", start, "in [0, 3600] s");
   }
 };
 
-/// Everything of the controller; defaults in wbc/configs/controller.yaml (kept equal by a test).
+/// The primary MPC's solver: our DDP on the penalty form, or Ipopt with hard constraints.
+enum class Solver { Ddp, Ipopt };
+/// Where the MPC is solved: within the control tick that requests it, or in its own thread.
+enum class MpcMode { Sync, Thread };
+/// Where an Ipopt primary starts: the DDP fallback's plan of the same update, or its own previous one.
+enum class IpoptStart { Ddp, Own };
+/// The MPC's state point: the base-fixed point at the nominal CoM, or the whole robot's CoM.
+enum class MpcState { Base, Com };
+
+/// Everything of the controller; defaults in wbc/configs/controller.yaml (kept equal by a test). The
+/// choices are enums, read and written by name (robot::config::EnumNames below).
 struct ControllerConfig {
-  std::string variant = "footsteps";  ///< linear | nonlinear | footsteps
-  std::string solver = "ddp";         ///< ddp | ipopt
+  ocp::Variant variant = ocp::Variant::Footsteps;  ///< linear | nonlinear | footsteps
+  Solver solver = Solver::Ddp;                     ///< ddp | ipopt
   /// sync: solved within the control tick that requests it | thread: in its own thread, the plan taken up
   /// when it is ready (model timing: at the tick its modelled compute time ends)
-  std::string mpcMode = "sync";
+  MpcMode mpcMode = MpcMode::Sync;
   /// What time a solve takes: "model" (simulation: each solver's declared time_model applied to its
   /// iterations, deadlines as iteration budgets; the run is deterministic under any load) | "wall"
   /// (real-time runs: measured time, wall-clock deadlines)
-  std::string timing = "model";
+  ocp::SolveClock timing = ocp::SolveClock::Model;
   bool fallback = true;               ///< Ipopt → DDP → shifted plan → damping; off: the primary alone
   double mpcBudget = 0.02;            ///< s (on the timing clock): a slower primary solve is late and rejected
   /// Where an Ipopt primary starts: "ddp" (the fallback's DDP plan of the same update, solved first,
   /// when it is ok and meets every hard constraint: ocp::IpoptMpc::seed; else, and with the fallback
   /// off, as "own") | "own" (its previous solution shifted; the reference when it has none)
-  std::string ipoptStart = "ddp";
-  std::string gait = "trot";
+  IpoptStart ipoptStart = IpoptStart::Ddp;
+  ocp::GaitType gait = ocp::GaitType::Trot;
   /// The MPC's state x0: "base" (the paper: the base-fixed point at the nominal CoM, moving with the
   /// trunk; the legs' inertia is left to f_comp) | "com" (the whole robot's CoM, whose motion the
   /// centroidal model predicts exactly whatever the legs do; f_comp then counts the legs twice)
-  std::string mpcState = "base";
+  MpcState mpcState = MpcState::Base;
   double kp = 3.0, kd = 0.3;          ///< joint PD of the motor boards (N·m/rad, N·m·s/rad)
   double hold = 0.5;                  ///< s of start-up: PD on q_init, standing torques ramped in
   double swingApex = 0.05, swingFreeze = 0.04;  ///< m, s
@@ -181,7 +194,18 @@ struct ControllerStats {
 /// and the WBC's world; the MPC state is the CoM's. The MPC runs every dt_mpc = ocp.dt of walking time.
 class Controller {
  public:
+  /// The primary MPC and its fallback (nullptr: none) on the controller's formulation.
+  struct Solvers {
+    std::unique_ptr<ocp::CentroidalMpc> primary, backup;
+  };
+  using SolverFactory = std::function<Solvers(const ocp::CentroidalFormulation& formulation)>;
+  /// The solvers the config names: Ipopt with a DDP fallback (fallback on), or DDP alone.
+  static Solvers configuredSolvers(const ControllerConfig& config, const ocp::CentroidalFormulation& formulation);
+
   Controller(const robot::Model& model, const ControllerConfig& config, ocp::VelocityProfile profile);
+  /// The same with other solvers (tests: a stub MPC); `config` still sets the budget, modes and faults.
+  Controller(const robot::Model& model, const ControllerConfig& config, ocp::VelocityProfile profile,
+             const SolverFactory& solvers);
   ~Controller();
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
@@ -198,6 +222,17 @@ class Controller {
 
  private:
   struct Impl;
+  // the phases of step(), in order
+  bool schedule(long walkTick);                      // the mode; the gait's node (true: a new one) and contacts
+  void estimate(const robot::SensorData& sensors);   // the base state
+  void guardJoints(const robot::SensorData& sensors);
+  void prepareMpcInput(bool newNode);                // the feet, the velocity average, the reference; x0 at a new node
+  void plan(bool newNode);                           // request (sync: solve; thread: dispatch), take up, the plan's age
+  void dispatch();                                   // hand a request to the MPC thread
+  void takeUp();                                     // take up the MPC thread's finished plan (when due)
+  void act(long walkTick);                           // the command of the mode
+  void guardCommand();                               // the feed-forward limit; the damping command
+  void enterDamping(const std::string& why);
   void account(const MpcRecord& rec);  // stats and log of a finished MPC update
 
   ControllerConfig config_;
@@ -208,3 +243,24 @@ class Controller {
 };
 
 }  // namespace wbc
+
+template <>
+struct robot::config::EnumNames<wbc::Solver> {
+  static constexpr std::pair<wbc::Solver, const char*> table[] = {{wbc::Solver::Ddp, "ddp"}, {wbc::Solver::Ipopt, "ipopt"}};
+};
+template <>
+struct robot::config::EnumNames<wbc::MpcMode> {
+  static constexpr std::pair<wbc::MpcMode, const char*> table[] = {{wbc::MpcMode::Sync, "sync"}, {wbc::MpcMode::Thread, "thread"}};
+};
+template <>
+struct robot::config::EnumNames<wbc::IpoptStart> {
+  static constexpr std::pair<wbc::IpoptStart, const char*> table[] = {{wbc::IpoptStart::Ddp, "ddp"}, {wbc::IpoptStart::Own, "own"}};
+};
+template <>
+struct robot::config::EnumNames<wbc::MpcState> {
+  static constexpr std::pair<wbc::MpcState, const char*> table[] = {{wbc::MpcState::Base, "base"}, {wbc::MpcState::Com, "com"}};
+};
+template <>
+struct robot::config::EnumNames<wbc::FaultMode> {
+  static constexpr std::pair<wbc::FaultMode, const char*> table[] = {{wbc::FaultMode::Fail, "fail"}, {wbc::FaultMode::Late, "late"}};
+};

@@ -7,6 +7,8 @@
 //     void validate() const { config::require(lateralFriction >= 0, "lateral_friction", lateralFriction, ">= 0"); }
 //   };
 //
+// An enum field is read and written by name: specialise EnumNames<E> with its table (see below).
+//
 // load() reads a file into it (absent keys keep their defaults; an unknown key, a wrong type, a
 // non-finite number or a failed validate() is a ConfigError naming the file, the key path and the
 // value; a map of open keys merges into its defaults key by key); save() writes the resolved config
@@ -16,12 +18,14 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace robot::config {
@@ -58,6 +62,43 @@ inline double commandLineNumber(const std::string& option, const std::string& te
     throw ConfigError(option + " '" + text + "' is not a number");
   }
   return x;
+}
+
+/// The names of a config enum, so that it is read and written as text (the strings become enums at load,
+/// and nothing compares strings afterwards):
+///   template <> struct robot::config::EnumNames<Solver> {
+///     static constexpr std::pair<Solver, const char*> table[] = {{Solver::Ddp, "ddp"}, {Solver::Ipopt, "ipopt"}};
+///   };
+template <class E>
+struct EnumNames;
+
+/// The name of an enum value ("?" for a value outside its table).
+template <class E>
+const char* name(E value) {
+  for (const auto& [e, text] : EnumNames<E>::table) {
+    if (e == value) return text;
+  }
+  return "?";
+}
+
+/// "'a', 'b' or 'c'": the names of an enum, for error messages.
+template <class E>
+std::string names() {
+  std::string list;
+  const std::size_t n = std::size(EnumNames<E>::table);
+  for (std::size_t i = 0; i < n; ++i) {
+    list += (i == 0 ? "'" : i + 1 == n ? " or '" : ", '") + std::string(EnumNames<E>::table[i].second) + "'";
+  }
+  return list;
+}
+
+/// The enum value named `text`; a ConfigError naming `key`, the value and the names otherwise.
+template <class E>
+E fromName(const std::string& text, const std::string& key) {
+  for (const auto& [e, candidate] : EnumNames<E>::table) {
+    if (text == candidate) return e;
+  }
+  throw ConfigError("key '" + key + "' = " + text + ": must be " + names<E>());
 }
 
 namespace detail {
@@ -152,6 +193,9 @@ class Reader {
         readValue(node[i], path + "[" + std::to_string(i) + "]", item);
         value.push_back(item);
       }
+    } else if constexpr (std::is_enum_v<T>) {
+      if (!node.IsScalar()) throw ConfigError("key '" + path + "': expected one of " + names<T>());
+      value = fromName<T>(node.as<std::string>(), path);
     } else {
       try {
         value = node.as<T>();
@@ -204,6 +248,8 @@ class Writer {
       out << YAML::BeginSeq;
       for (const auto& item : value) writeValue(out, item);
       out << YAML::EndSeq;
+    } else if constexpr (std::is_enum_v<T>) {
+      out << name(value);
     } else {
       out << value;
     }

@@ -1,0 +1,42 @@
+# solo_add_layer(NAME SOURCES ... [PUBLIC deps...] [PRIVATE deps...] [NOMALLOC])
+#
+# One layer of the project: the static library NAME (alias solo::NAME) from SOURCES, its public headers
+# in <this folder>/include, our warnings, and its configs folder (if any) known to the build tree as
+# SOLO_<NAME>_CONFIGS_DIR. With NOMALLOC, also NAME_nomalloc (not built by default): the same sources with
+# Eigen's run-time allocation guard compiled in (EIGEN_RUNTIME_NO_MALLOC, asserts kept on), linked to the
+# _nomalloc variant of every PUBLIC dependency that has one, for the no-allocation tests.
+function(solo_add_layer name)
+  cmake_parse_arguments(ARG "NOMALLOC" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(variants ${name})
+  if(ARG_NOMALLOC AND SOLO_BUILD_TESTS)
+    list(APPEND variants ${name}_nomalloc)
+  endif()
+  foreach(target ${variants})
+    if(target STREQUAL name)
+      add_library(${target} ${ARG_SOURCES})
+      set(public ${ARG_PUBLIC})
+    else()
+      add_library(${target} STATIC EXCLUDE_FROM_ALL ${ARG_SOURCES})
+      # the guard is an eigen_assert, compiled out by NDEBUG: keep the asserts on (and Eigen's bounds checks)
+      target_compile_definitions(${target} PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+      target_compile_options(${target} PUBLIC -UNDEBUG)
+      set(public "")
+      foreach(dep ${ARG_PUBLIC})
+        string(REGEX REPLACE "^solo::" "" bare ${dep})
+        if(TARGET ${bare}_nomalloc)
+          list(APPEND public ${bare}_nomalloc)
+        else()
+          list(APPEND public ${dep})
+        endif()
+      endforeach()
+    endif()
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${target} PUBLIC ${public} PRIVATE ${ARG_PRIVATE} $<BUILD_INTERFACE:solo_warnings>)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/configs)
+      string(TOUPPER ${name} upper)
+      target_compile_definitions(${target} PUBLIC $<BUILD_INTERFACE:SOLO_${upper}_CONFIGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs">)
+    endif()
+  endforeach()
+  add_library(solo::${name} ALIAS ${name})
+endfunction()
