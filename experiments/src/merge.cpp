@@ -45,6 +45,19 @@ std::string number(double v) {
   return b;
 }
 
+/// Writes a figure into the sweep's folder and adds its name to the files written.
+void writeFigure(const SvgFigure& fig, const std::string& out, const std::string& name, std::vector<std::string>& written) {
+  fig.write(out + "/" + name);
+  written.push_back(name);
+}
+
+/// Closes a file of the merge and adds its name to the files written; throws naming it if it could not be written.
+void finish(std::ofstream& f, const std::string& out, const std::string& name, std::vector<std::string>& written) {
+  f.close();
+  if (!f) throw std::runtime_error("cannot write '" + out + "/" + name + "'");
+  written.push_back(name);
+}
+
 const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22"};
 
 /// What a run is, read from its resolved config.
@@ -64,7 +77,7 @@ std::vector<double> every(const std::vector<double>& x, std::size_t stride) {
   return out;
 }
 
-void reproductionFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+void reproductionFigures(const std::vector<RunInfo>& runs, const std::string& out, std::vector<std::string>& written) {
   std::map<std::string, std::vector<const RunInfo*>> groups;  // by scenario and solver
   for (const RunInfo& r : runs) {
     if (r.ok) groups[r.config.scenario + "-" + r.config.controller.solver].push_back(&r);
@@ -101,9 +114,9 @@ void reproductionFigures(const std::vector<RunInfo>& runs, const std::string& ou
         fig9.panel(j).series.push_back(s);
       }
     }
-    fig7.write(out + "/fig7-velocities-" + key + ".svg");
-    fig8.write(out + "/fig8-top-view-" + key + ".svg");
-    fig9.write(out + "/fig9-hind-torques-" + key + ".svg");
+    writeFigure(fig7, out, "fig7-velocities-" + key + ".svg", written);
+    writeFigure(fig8, out, "fig8-top-view-" + key + ".svg", written);
+    writeFigure(fig9, out, "fig9-hind-torques-" + key + ".svg", written);
   }
 }
 
@@ -138,7 +151,7 @@ void rollMomentAndRate(const RunInfo& r, std::vector<double>& moment, std::vecto
   }
 }
 
-void compensationFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+void compensationFigures(const std::vector<RunInfo>& runs, const std::string& out, std::vector<std::string>& written) {
   std::map<std::string, std::vector<const RunInfo*>> byIk;
   for (const RunInfo& r : runs) {
     if (r.ok) byIk[r.config.controller.wbc.ik].push_back(&r);
@@ -181,12 +194,12 @@ void compensationFigures(const std::vector<RunInfo>& runs, const std::string& ou
       scatter.series.push_back(points);
       work.series.push_back(cumulative);
     }
-    fig.write(out + "/fig4-compensation-" + ik + ".svg");
+    writeFigure(fig, out, "fig4-compensation-" + ik + ".svg", written);
   }
-  if (!scatter.series.empty()) why.write(out + "/fig4-roll-moment.svg");
+  if (!scatter.series.empty()) writeFigure(why, out, "fig4-roll-moment.svg", written);
 }
 
-void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out, std::vector<std::string>& written) {
   SvgFigure fig;
   const std::vector<std::pair<std::string, std::string>> metrics = {
       {"friction_violation_planned_N", "planned friction-cone violation (N)"},
@@ -212,10 +225,10 @@ void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out) {
       panel.series.push_back({"Ipopt, hard constraints", "#d62728", {ddp.front().first, ddp.back().first}, {hard, hard}, true});
     }
   }
-  fig.write(out + "/constraint-vs-penalty.svg");
+  writeFigure(fig, out, "constraint-vs-penalty.svg", written);
 }
 
-void robustnessFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+void robustnessFigures(const std::vector<RunInfo>& runs, const std::string& out, std::vector<std::string>& written) {
   // the largest survived push per MPC and push direction
   std::map<std::string, std::map<double, bool>> fell;  // MPC/direction → impulse → fell
   for (const RunInfo& r : runs) {
@@ -240,6 +253,8 @@ void robustnessFigures(const std::vector<RunInfo>& runs, const std::string& out)
     md << "| " << name.substr(0, space) << " | " << name.substr(space + 1) << " | " << survived << " | "
        << (std::isnan(failed) ? std::string("none fell") : number(failed)) << " |\n";
   }
+  finish(md, out, "largest-survived-push.md", written);
+  if (mpcs.empty()) return;  // no run with a push has a summary: no figure
   SvgFigure fig;
   auto& panel = fig.addPanel("largest survived push per MPC (1: " + *mpcs.begin() + " … in alphabetical order)", "MPC", "N·s");
   int c = 0;
@@ -249,7 +264,7 @@ void robustnessFigures(const std::vector<RunInfo>& runs, const std::string& out)
     for (const std::string& m : mpcs) s.x.push_back(x++), s.y.push_back(byMpc.count(m) ? byMpc.at(m) : 0.0);
     panel.series.push_back(s);
   }
-  fig.write(out + "/robustness.svg");
+  writeFigure(fig, out, "robustness.svg", written);
 }
 
 // ---- where constraints bind: outcomes per regime and MPC over seeds, with 95 % confidence intervals ----
@@ -301,7 +316,7 @@ const std::vector<std::pair<std::string, std::string>> kBindingMetrics = {
     {"torque_p99_Nm", "torque p99 (N·m)"},
     {"solve_model_s_median", "modelled solve median (ms)"}};
 
-void bindingFigures(const std::vector<RunInfo>& runs, const std::string& out) {
+void bindingFigures(const std::vector<RunInfo>& runs, const std::string& out, std::vector<std::string>& written) {
   // regime → MPC → the runs' outcomes (over the other axes: seeds)
   std::vector<std::string> regimes, mpcs;
   std::map<std::string, std::map<std::string, std::vector<const RunInfo*>>> cells;
@@ -387,6 +402,7 @@ void bindingFigures(const std::vector<RunInfo>& runs, const std::string& out) {
   md << "\nMean [95 % confidence interval] over the seeds (Student's t); survival: Wilson interval. Regimes: ";
   for (std::size_t i = 0; i < regimes.size(); ++i) md << (i ? ", " : "") << i + 1 << " = " << regimes[i];
   md << ".\n";
+  finish(md, out, "binding.md", written);
   // the figure: each outcome against the regime (1, 2, ... in the order above), one line per MPC
   SvgFigure fig(900, 230);
   std::string legend;
@@ -414,7 +430,7 @@ void bindingFigures(const std::vector<RunInfo>& runs, const std::string& out) {
       if (key == "survival") panel.series.push_back(low), panel.series.push_back(high);
     }
   }
-  fig.write(out + "/binding.svg");
+  writeFigure(fig, out, "binding.svg", written);
 }
 
 // ---- the notebook ----
@@ -596,20 +612,37 @@ table)";
 std::string notebook(const Sweep& sweep) {
   std::vector<std::string> cells;
   cells.push_back(cell("markdown", "# " + sweep.name + "\n\n" + sweep.description +
-                                       "\n\nGenerated by `solo12_experiment`; it reads the files of this run folder "
-                                       "(`results.csv`, and each run's `timeseries.csv`) and draws the figures as PNG."));
-  cells.push_back(cell("code", "NAME = '" + sweep.name + "'\n" + R"(import os
-# the run folder: where this notebook sits (solo12_experiment writes it there), or runs/NAME from notebooks-export/
-if not os.path.exists('results.csv'):
-    os.chdir(os.path.join('..', 'runs', NAME))
+                                       "\n\nGenerated by `solo12_experiment`; it reads the sweep's folder (`results.csv`, "
+                                       "and each run's `timeseries.csv`) and draws the figures as PNG there. The folder: "
+                                       "this notebook's own if it holds `results.csv`, else `$SOLO12_RUNS/" + sweep.name +
+                                       "` if the environment variable `SOLO12_RUNS` is set, else `../runs/" + sweep.name +
+                                       "` from this notebook's folder (from `notebooks-export/`: the checkout's `runs/`)."));
+  cells.push_back(cell("code", "NAME = '" + sweep.name + "'\n" + R"nb(import os
+def notebook_folder():  # VS Code and Jupyter Server name the notebook's file; else the kernel's start folder (the notebook's)
+    for path in (globals().get('__vsc_ipynb_file__'), os.environ.get('JPY_SESSION_NAME')):
+        if path and os.path.isfile(path):
+            return os.path.dirname(os.path.abspath(path))
+    return os.getcwd()
+def sweep_folder():  # this notebook's, else $SOLO12_RUNS/NAME, else ../runs/NAME from this notebook's
+    here = notebook_folder()
+    if os.path.isfile(os.path.join(here, 'results.csv')):
+        return here
+    root = os.environ.get('SOLO12_RUNS')
+    folder = os.path.join(root, NAME) if root else os.path.join(here, '..', 'runs', NAME)
+    if not os.path.isfile(os.path.join(folder, 'results.csv')):
+        raise FileNotFoundError(f"no results.csv beside this notebook ({here}) nor in {os.path.abspath(folder)}"
+                                + (" ($SOLO12_RUNS/NAME)" if root else "") + f": run `solo12_experiment {NAME}` (it writes "
+                                f"runs/{NAME}/), or set SOLO12_RUNS to the folder that holds {NAME}/")
+    return os.path.abspath(folder)
+DATA = sweep_folder()
 import pandas as pd
 import matplotlib.pyplot as plt
-runs = pd.read_csv('results.csv')
+runs = pd.read_csv(os.path.join(DATA, 'results.csv'))
 def series(run_id):
-    return pd.read_csv(os.path.join(run_id, 'timeseries.csv'))
+    return pd.read_csv(os.path.join(DATA, run_id, 'timeseries.csv'))
 def save(fig, name):  # shown inline, and kept as a file beside the run's SVG figures
-    fig.tight_layout(); fig.savefig(name + '.png', dpi=80); plt.show()
-runs)"));
+    fig.tight_layout(); fig.savefig(os.path.join(DATA, name + '.png'), dpi=80); plt.show()
+runs)nb"));
   cells.push_back(cell("markdown", figureText(sweep.figures)));
   cells.push_back(cell("code", figureCode(sweep.figures)));
   std::ostringstream f;
@@ -626,7 +659,14 @@ runs)"));
 
 
 
-void mergeSweep(const Sweep& sweep, const std::string& outDir) {
+std::string describeMerged(const std::string& outDir, const std::vector<std::string>& files) {
+  std::string line = "wrote " + outDir + (!outDir.empty() && outDir.back() == '/' ? ":" : "/:");
+  for (std::size_t i = 0; i < files.size(); ++i) line += (i ? ", " : " ") + files[i];
+  return files.empty() ? line + " nothing" : line;
+}
+
+std::vector<std::string> mergeSweep(const Sweep& sweep, const std::string& outDir) {
+  std::vector<std::string> written;  // the files of the merge, by name in outDir, as each is written
   std::vector<RunInfo> runs;
   std::vector<std::string> header;
   for (const SweepRun& run : sweep.runs) {
@@ -686,15 +726,20 @@ void mergeSweep(const Sweep& sweep, const std::string& outDir) {
       }
       csv << "\n";
     }
+    finish(csv, outDir, "results.csv", written);
   }
   {
-    const std::vector<std::pair<std::string, std::string>> shown = {
+    std::vector<std::pair<std::string, std::string>> shown = {
         {"fell", "fell"}, {"rms_forward_mps", "v_x RMS (m/s)"}, {"rms_lateral_mps", "v_y RMS"},
         {"rms_yaw_rate_radps", "ω_z RMS (rad/s)"}, {"oscillation_forward_mps", "v_x osc. (m/s)"},
         {"torque_p99_Nm", "τ p99 (N·m)"}, {"friction_violation_planned_N", "planned cone viol. (N)"},
         {"friction_violation_applied_N", "applied cone viol. (N)"}, {"slip_per_step_m", "slip/step (m)"},
         {"kinematic_violation_planned_m2", "planned kin. viol. (m²)"}, {"solve_s_median", "solve median (s)"},
         {"fallbacks_primary_failures", "primary failures"}};
+    // an offline sweep's headline: how far the base strays from the planned CoM path (largest, at the end)
+    if (std::any_of(runs.begin(), runs.end(), [](const RunInfo& r) { return r.config.scenario == "offline"; })) {
+      shown.insert(shown.begin() + 1, {{"plan_deviation_m", "plan deviation (m)"}, {"plan_deviation_end_m", "final plan dev. (m)"}});
+    }
     std::ofstream md(outDir + "/results.md");
     md << "| run |";
     for (const auto& s : shown) md << " " << s.second << " |";
@@ -709,15 +754,24 @@ void mergeSweep(const Sweep& sweep, const std::string& outDir) {
       }
       md << "\n";
     }
+    finish(md, outDir, "results.md", written);
   }
-  if (sweep.figures == "reproduction") reproductionFigures(runs, outDir);
-  if (sweep.figures == "compensation") compensationFigures(runs, outDir);
-  if (sweep.figures == "penalty") penaltyFigures(runs, outDir);
-  if (sweep.figures == "robustness") robustnessFigures(runs, outDir);
-  if (sweep.figures == "binding") bindingFigures(runs, outDir);
+  if (sweep.figures == "reproduction") reproductionFigures(runs, outDir, written);
+  if (sweep.figures == "compensation") compensationFigures(runs, outDir, written);
+  if (sweep.figures == "penalty") penaltyFigures(runs, outDir, written);
+  if (sweep.figures == "robustness") robustnessFigures(runs, outDir, written);
+  if (sweep.figures == "binding") bindingFigures(runs, outDir, written);
   std::ofstream nb(outDir + "/" + sweep.name + ".ipynb");
   nb << notebook(sweep);
-  if (!nb) throw std::runtime_error("cannot write the notebook in '" + outDir + "'");
+  finish(nb, outDir, sweep.name + ".ipynb", written);
+  // what is there now, once each (a file written twice, or removed meanwhile, is not listed twice or at all)
+  std::vector<std::string> present;
+  for (const std::string& name : written) {
+    if (fs::is_regular_file(outDir + "/" + name) && std::find(present.begin(), present.end(), name) == present.end()) {
+      present.push_back(name);
+    }
+  }
+  return present;
 }
 
 }  // namespace experiments

@@ -247,7 +247,7 @@ pid_t spawnWalk(const std::string& binary, const std::string& dir) {
 
 }  // namespace
 
-int runSweep(const Sweep& sweep, const SweepOptions& options) {
+int runSweep(const Sweep& sweep, const SweepOptions& options, std::vector<std::string>* merged) {
   const std::string out = options.outDir.empty() ? "runs/" + sweep.name : options.outDir;
   if (!fs::exists(options.walkBinary)) throw std::runtime_error("the walk executable '" + options.walkBinary + "' does not exist");
   fs::create_directories(out);
@@ -301,7 +301,8 @@ int runSweep(const Sweep& sweep, const SweepOptions& options) {
       std::fprintf(stderr, "\n");
     }
   }
-  mergeSweep(sweep, out);
+  std::vector<std::string> files = mergeSweep(sweep, out);
+  if (merged) *merged = std::move(files);
   return failed;
 }
 

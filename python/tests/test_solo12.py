@@ -1,9 +1,13 @@
 """The Python bindings: the model and its algorithms against identities, one MPC update by each
 solver, a short walk with its progress and arrays, and errors as Python exceptions with the CLI's
-messages."""
+messages; the quickstart example and the module's docstring run as written, a Python without NumPy
+is told so at import, and a walk without out_dir leaves no folder behind."""
 import math
 import os
+import subprocess
+import sys
 import tempfile
+import textwrap
 
 import numpy as np
 import pytest
@@ -16,6 +20,17 @@ def scratch(name):
     path = os.path.join(root, "python", name)
     os.makedirs(path, exist_ok=True)
     return path
+
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def child_env(**extra):
+    """The environment of a child Python that imports this build's solo12 (its folder first in PYTHONPATH)."""
+    env = dict(os.environ, **extra)
+    root = os.path.dirname(os.path.dirname(os.path.abspath(solo12.__file__)))
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
+    return env
 
 
 @pytest.fixture(scope="module")
@@ -172,3 +187,73 @@ def test_the_bindings_study_notebook_runs():
     outputs = [o for c in nb["cells"] if c["cell_type"] == "code" for o in c["outputs"]]
     assert sum(o.get("output_type") == "display_data" and "image/png" in o.get("data", {}) for o in outputs) == 2
     assert not any(o.get("output_type") == "error" for o in outputs)
+
+
+def test_the_quickstart_example_runs_as_written():
+    """python/examples/quickstart.py, run as a user would (its own process), its walk kept in the folder given."""
+    import shutil
+    out = scratch("quickstart")
+    shutil.rmtree(out)
+    example = os.path.join(HERE, "..", "examples", "quickstart.py")
+    result = subprocess.run([sys.executable, example, out], env=child_env(), capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-3000:]
+    assert "rnea at rest" in result.stdout and "plan: " in result.stdout
+    assert "walk: fell False" in result.stdout, result.stdout[-2000:]
+    for f in ("summary.json", "timeseries.csv", "config.yaml"):
+        assert os.path.exists(os.path.join(out, f)), f
+
+
+def test_the_module_docstring_runs_as_written(tmp_path, monkeypatch):
+    """The indented lines of solo12's docstring, executed as they stand (its walk's temporary folder in tmp_path)."""
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    monkeypatch.setattr(tempfile, "tempdir", None)  # gettempdir() reads TMPDIR again
+    code = textwrap.dedent("\n".join(line for line in solo12.__doc__.splitlines() if line.startswith("    ")))
+    assert "mpc.update(x0, feet" in code and "solo12.walk(" in code
+    names = {}
+    exec(compile(code, "solo12.__doc__", "exec"), names)
+    assert names["plan"]["ok"], names["plan"]["status"]
+    assert names["plan"]["force_trajectory"].shape[1:] == (4, 3)
+    assert names["run"].summary["error"] is None
+
+
+def test_without_numpy_the_import_fails_naming_numpy_and_how_to_install_it():
+    hide_numpy = textwrap.dedent("""
+        import sys
+        class HideNumpy:  # as if NumPy were not installed
+            def find_spec(self, name, path=None, target=None):
+                if name == "numpy" or name.startswith("numpy."):
+                    raise ModuleNotFoundError(f"No module named {name!r}", name=name)
+        sys.meta_path.insert(0, HideNumpy())
+        import solo12
+        """)
+    result = subprocess.run([sys.executable, "-c", hide_numpy], env=child_env(), capture_output=True, text=True, timeout=60)
+    assert result.returncode != 0, "import solo12 succeeded without NumPy"
+    last = result.stderr.strip().splitlines()[-1]
+    assert last.startswith("ImportError: solo12 needs NumPy"), result.stderr[-2000:]
+    assert "python3-numpy" in last and "pip install numpy" in last
+
+
+def test_a_walk_without_out_dir_leaves_no_folder_behind(tmp_path, monkeypatch):
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    monkeypatch.setattr(tempfile, "tempdir", None)
+    run = solo12.walk({"scenario": "stand", "duration": 0.3})
+    assert run.out_dir is None
+    assert run.summary["error"] is None and run.summary["walked_s"] > 0.25
+    assert len(run.series["t"]) > 100 and np.all(np.isfinite(run.series["t"]))  # in memory, the files gone
+    assert not list(tmp_path.glob("solo12-walk-*"))
+    with pytest.raises(solo12.ConfigError):  # a walk refused before it runs removes its folder too
+        solo12.walk({"scenaro": "stand"})
+    assert not list(tmp_path.glob("solo12-walk-*"))
+
+    def stop(line):
+        raise ValueError("stopped by the test")
+    with pytest.raises(RuntimeError, match="stopped by the test") as failed:  # failed while running:
+        solo12.walk({"scenario": "stand", "duration": 2.0}, progress=stop)  # the folder it names is kept
+    left = list(tmp_path.glob("solo12-walk-*"))
+    assert len(left) == 1 and str(left[0]) in str(failed.value)
+    assert (left[0] / "summary.json").exists()
+    with pytest.raises(ValueError, match="out_dir is ''"):
+        solo12.walk({"scenario": "stand"}, "")
+    kept = str(tmp_path / "kept")  # with out_dir the folder stays
+    assert solo12.walk({"scenario": "stand", "duration": 0.3}, kept).out_dir == kept
+    assert os.path.exists(os.path.join(kept, "timeseries.csv"))

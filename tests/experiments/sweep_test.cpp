@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using experiments::Sweep;
@@ -45,6 +47,19 @@ int executeNotebook(const std::string& out, const std::string& name) {
   const std::string cmd = "cd '" + out + "' && jupyter nbconvert --to notebook --execute " + name +
                           ".ipynb --output executed.ipynb > nbconvert.log 2>&1";
   return std::system(cmd.c_str());
+}
+/// The names of the regular files directly in a folder, sorted.
+std::vector<std::string> filesIn(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_regular_file()) names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+std::vector<std::string> sorted(std::vector<std::string> v) {
+  std::sort(v.begin(), v.end());
+  return v;
 }
 }  // namespace
 
@@ -152,6 +167,78 @@ TEST(Sweep, ARunWhoseProcessFailsIsCountedAndMergedAsNotRun) {
   EXPECT_NE(text.find("not run"), std::string::npos);
   o.walkBinary = "/nonexistent/solo12_walk";
   EXPECT_THROW(experiments::runSweep(s, o), std::runtime_error);
+}
+
+TEST(Sweep, TheMergeListsExactlyTheFilesItWrote) {
+  const Sweep s = Sweep::load(kData + "/tiny-sweep.yaml");
+  // every process fails: no summary, so no figure, and none listed
+  const std::string failing = freshFolder("sweep-listed-failing");
+  std::vector<std::string> written;
+  EXPECT_EQ(experiments::runSweep(s, options(failing, "/bin/false"), &written), 2);
+  EXPECT_EQ(written, (std::vector<std::string>{"results.csv", "results.md", "tiny.ipynb"}));
+  EXPECT_EQ(filesIn(failing), sorted(written));
+  EXPECT_EQ(experiments::describeMerged(failing, written), "wrote " + failing + "/: results.csv, results.md, tiny.ipynb");
+  EXPECT_EQ(experiments::describeMerged("runs/tiny/", {"results.csv"}), "wrote runs/tiny/: results.csv");
+  // both runs walk: their figures are written, and listed
+  const std::string out = freshFolder("sweep-listed");
+  ASSERT_EQ(experiments::runSweep(s, options(out, kBin + "/solo12_walk", 2), &written), 0);
+  EXPECT_EQ(written, (std::vector<std::string>{"results.csv", "results.md", "fig7-velocities-stand-ddp.svg",
+                                               "fig8-top-view-stand-ddp.svg", "fig9-hind-torques-stand-ddp.svg", "tiny.ipynb"}));
+  EXPECT_EQ(filesIn(out), sorted(written));
+  EXPECT_EQ(experiments::mergeSweep(s, out), written);  // merging again writes the same files
+}
+
+TEST(Sweep, AnOfflineSweepsTableCarriesThePlanDeviation) {
+  const Sweep s = Sweep::load(kData + "/tiny-offline.yaml");
+  const std::string out = freshFolder("sweep-offline");
+  ASSERT_EQ(experiments::runSweep(s, options(out, kBin + "/solo12_walk")), 0);
+  const YAML::Node summary = YAML::LoadFile(out + "/ddp/summary.json");
+  const double deviation = summary["plan_deviation_m"].as<double>();
+  EXPECT_GT(deviation, 0.0);
+  std::istringstream md(testing_support::readText(out + "/results.md"));
+  std::string header, rule, row;
+  std::getline(md, header), std::getline(md, rule), std::getline(md, row);
+  EXPECT_NE(header.find("| plan deviation (m) | final plan dev. (m) |"), std::string::npos) << header;
+  EXPECT_NE(row.find(summary["plan_deviation_m"].Scalar()), std::string::npos) << row;
+  EXPECT_NE(row.find(summary["plan_deviation_end_m"].Scalar()), std::string::npos) << row;
+  // a sweep without offline runs has no such column
+  const std::string plain = freshFolder("sweep-not-offline");
+  experiments::runSweep(Sweep::load(kData + "/tiny-sweep.yaml"), options(plain, "/bin/false"));
+  EXPECT_EQ(testing_support::readText(plain + "/results.md").find("plan deviation"), std::string::npos);
+}
+
+TEST(Sweep, TheNotebookFindsItsSweepFromItsOwnFolderOrSolo12RunsNotTheWorkingFolder) {
+  // the sweep's folder copied to another place, as runs/tiny, its notebook apart in notebooks/ (as in
+  // notebooks-export/), and the notebook executed from a third folder (nbconvert --stdin: the kernel in
+  // the working folder, as papermill or a notebook server started elsewhere would)
+  const Sweep s = Sweep::load(kData + "/tiny-sweep.yaml");
+  const std::string out = freshFolder("sweep-moved-source"), elsewhere = freshFolder("sweep-moved");
+  ASSERT_EQ(experiments::runSweep(s, options(out, kBin + "/solo12_walk", 2)), 0);
+  fs::create_directories(elsewhere + "/runs");
+  fs::copy(out, elsewhere + "/runs/tiny", fs::copy_options::recursive);
+  fs::create_directories(elsewhere + "/notebooks");
+  fs::rename(elsewhere + "/runs/tiny/tiny.ipynb", elsewhere + "/notebooks/tiny.ipynb");
+  const std::string work = elsewhere + "/some/work";
+  fs::create_directories(work);
+  auto execute = [&](const std::string& env) {
+    const std::string cmd = "cd '" + work + "' && " + env + " jupyter nbconvert --to notebook --execute --stdin --stdout < '" +
+                            elsewhere + "/notebooks/tiny.ipynb' > executed.ipynb 2> nbconvert.log";
+    return std::system(cmd.c_str());
+  };
+  const std::string png = elsewhere + "/runs/tiny/fig7-velocities-stand-ddp.png";
+  // SOLO12_RUNS names the folder that holds tiny/
+  ASSERT_EQ(execute("SOLO12_RUNS='" + elsewhere + "/runs'"), 0) << "see " << work << "/nbconvert.log";
+  EXPECT_TRUE(fs::exists(png));  // drawn into the sweep's folder, not the working one
+  EXPECT_FALSE(fs::exists(work + "/fig7-velocities-stand-ddp.png"));
+  // the notebook's own file named (Jupyter Server's JPY_SESSION_NAME): ../runs/tiny from it
+  fs::remove(png);
+  ASSERT_EQ(execute("JPY_SESSION_NAME='" + elsewhere + "/notebooks/tiny.ipynb'"), 0) << "see " << work << "/nbconvert.log";
+  EXPECT_TRUE(fs::exists(png));
+  // neither: the error says where it looked and what to do
+  EXPECT_NE(execute(""), 0);
+  const std::string log = testing_support::readText(work + "/nbconvert.log");
+  EXPECT_NE(log.find("no results.csv beside this notebook"), std::string::npos) << log;
+  EXPECT_NE(log.find("set SOLO12_RUNS"), std::string::npos) << log;
 }
 
 // Every shipped experiment on a short run (its first runs, a shortened walk): run, merge, and its notebook

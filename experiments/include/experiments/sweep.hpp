@@ -49,16 +49,24 @@ struct SweepOptions {
 
 /// Runs every walk of the sweep that has no summary yet (so an interrupted sweep resumes), each in its
 /// own process writing <outDir>/<id>/ and <outDir>/<id>/log.txt, then merges. Returns the number of
-/// runs whose process failed (a walk that falls is a result, not a failure).
-int runSweep(const Sweep& sweep, const SweepOptions& options);
+/// runs whose process failed (a walk that falls is a result, not a failure); `merged`, if given, gets
+/// the merge's files (mergeSweep's list).
+int runSweep(const Sweep& sweep, const SweepOptions& options, std::vector<std::string>* merged = nullptr);
 
 /// Merges the run folders into <outDir>/results.csv and results.md (one row per run: the overrides,
-/// then the summary), draws the sweep's figures (SVG) and writes <outDir>/<name>.ipynb, a notebook that
-/// loads the same files with pandas and draws the figures with matplotlib.
-void mergeSweep(const Sweep& sweep, const std::string& outDir);
+/// then the summary; an offline sweep's table with the plan deviation), draws the sweep's figures (SVG,
+/// for the runs that have a summary) and writes <outDir>/<name>.ipynb, a notebook that loads the same
+/// files with pandas and draws the figures with matplotlib. Returns the names (in outDir) of the files
+/// it wrote, in order; throws std::runtime_error naming a file it could not write.
+std::vector<std::string> mergeSweep(const Sweep& sweep, const std::string& outDir);
+
+/// The line a tool prints after a merge: "wrote DIR/: a, b, c" (the files of mergeSweep's list).
+std::string describeMerged(const std::string& outDir, const std::vector<std::string>& files);
 
 /// The sweep's notebook (nbformat 4.5 JSON): it loads results.csv and the runs' timeseries.csv with pandas
-/// from its own folder (or from runs/<name> when opened from notebooks-export/) and draws the figures.
+/// and draws the figures. It finds the sweep's folder from its own, not from the working folder: its own
+/// folder if that holds results.csv (solo12_experiment writes it there), else $SOLO12_RUNS/<name> if the
+/// environment variable SOLO12_RUNS is set, else ../runs/<name> from its folder (notebooks-export/).
 std::string notebook(const Sweep& sweep);
 
 }  // namespace experiments
