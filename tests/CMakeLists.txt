@@ -137,8 +137,9 @@ solo_test_properties(viewer.ReplayPageDrawsTheRobotAndScrubs system)
 foreach(case ten_second_real_time_walk_over_loopback five_percent_packet_loss the_board_damps_within_50_ms
              link_falls_silent fuzzed_packets_are_refused fuzz_at_both_ends)
   add_test(NAME realtime.${case}
-           COMMAND /usr/bin/python3 -m pytest -q -s -p no:cacheprovider -k ${case} ${CMAKE_CURRENT_SOURCE_DIR}/realtime/loopback_test.py)
-  solo_test_properties(realtime.${case} realtime RUN_SERIAL TRUE)
+           COMMAND /usr/bin/python3 -m pytest -q -s -rs -p no:cacheprovider -k ${case} ${CMAKE_CURRENT_SOURCE_DIR}/realtime/loopback_test.py)
+  # a machine too busy for the timing: pytest skips the test with the measured reason, ctest says Skipped
+  solo_test_properties(realtime.${case} realtime RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "[0-9]+ skipped")
   set_tests_properties(realtime.${case} PROPERTIES
                        ENVIRONMENT "SOLO_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};SOLO_TEST_SCRATCH=${CMAKE_BINARY_DIR}/test-scratch/realtime")
 endforeach()

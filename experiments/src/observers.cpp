@@ -36,7 +36,7 @@ void writeHeader(std::FILE* f) {
   for (const char* what : {"q", "q_cmd", "tau", "tau_ff"}) {
     for (int j = 0; j < 12; ++j) std::fprintf(f, ",%s_%d", what, j);
   }
-  std::fprintf(f, "\n");
+  std::fprintf(f, ",est_x,est_y,est_z,est_roll,est_pitch,est_yaw\n");
 }
 
 }  // namespace
@@ -170,6 +170,9 @@ void TimeseriesWriter::write(const Entry& e) {
   }
   for (const robot::JointVector* j : {&r.q, &r.qCommand, &r.torque, &r.tauFeedForward}) {
     for (int i = 0; i < 12; ++i) cell(f, ",%.5f", (*j)[i]);
+  }
+  for (const auto* v : {&r.estimatedPosition, &r.estimatedRpy}) {
+    for (double x : *v) cell(f, ",%.5f", x);
   }
   std::fputc('\n', f);
   if (timing_) {

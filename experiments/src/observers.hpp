@@ -23,6 +23,9 @@ inline constexpr double kProgressPeriod = 1.0;
 
 /// One row of timeseries.csv: the same columns for every run, a cell empty where its value is not
 /// defined at that tick (the truth columns on hardware; the MPC and WBC forces outside walking).
+/// Columns: t, walk_t, mode, ref_v*, est_v* (estimate), v*, x, y, z, roll, pitch, yaw (truth), plan_age,
+/// qp, contact_*, f_mpc/f_wbc/f_comp/f_sim(truth)/foot/foot_target per leg and axis, q (measured),
+/// q_cmd, tau (applied, truth), tau_ff, est_x, est_y, est_z, est_roll, est_pitch, est_yaw (estimate).
 /// Heading-frame velocities (forward, lateral, yaw rate); positions and feet in the odometry/world frame.
 struct TimeseriesRow {
   double t = 0.0, walkT = 0.0;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "experiments/sweep.hpp"
 #include "experiments/walk.hpp"
@@ -48,9 +49,10 @@ int main(int argc, char** argv) {
                 mergeOnly ? " (merge only)" : slurm ? " as a Slurm job array" : (" on " + std::to_string(jobs) + " processes").c_str(),
                 o.outDir.c_str());
     int failed = 0;
-    if (mergeOnly) experiments::mergeSweep(sweep, o.outDir);
-    else failed = experiments::runSweep(sweep, o);
-    std::printf("wrote %s/results.csv, results.md, the figures (*.svg) and %s.ipynb%s\n", o.outDir.c_str(), sweep.name.c_str(),
+    std::vector<std::string> written;  // the merge's files, as they are on disk now
+    if (mergeOnly) written = experiments::mergeSweep(sweep, o.outDir);
+    else failed = experiments::runSweep(sweep, o, &written);
+    std::printf("%s%s\n", experiments::describeMerged(o.outDir, written).c_str(),
                 failed ? (" — " + std::to_string(failed) + " runs failed (see their log.txt)").c_str() : "");
     if (!exportDir.empty() && !failed) {
       fs::create_directories(exportDir);

@@ -76,8 +76,8 @@ cases: [{controller.ocp.friction_weight: 1}, {controller.ocp.friction_weight: 10
   EXPECT_EQ(s.axes, (std::vector<std::string>{"controller.variant", "controller.solver", "controller.ocp.friction_weight",
                                              "sim.ground.lateral_friction"}));
   const auto c = robot::config::parse<experiments::WalkConfig>(s.runs[7].config);
-  EXPECT_EQ(c.controller.variant, "footsteps");
-  EXPECT_EQ(c.controller.solver, "ipopt");
+  EXPECT_EQ(c.controller.variant, ocp::Variant::Footsteps);
+  EXPECT_EQ(c.controller.solver, wbc::Solver::Ipopt);
   EXPECT_EQ(c.controller.ocp.frictionWeight, 100.0);
   EXPECT_EQ(c.sim.ground.lateralFriction, 0.5);
   EXPECT_EQ(c.duration, 1.0);

@@ -231,6 +231,49 @@ TEST(ClosedLoop, ARunStoppedMidwayKeepsWhatItWrote) {
   }
 }
 
+// An offline plan saved by one run (or solo12_offline_trajectory) is walked again from its file: the
+// same walk, to the file's 10 digits; a file that does not fit is refused naming the key.
+TEST(ClosedLoop, ASavedOfflinePlanIsWalkedFromItsFile) {
+  WalkConfig planning;
+  planning.scenario = "offline";
+  planning.timeScale = 0.3;  // the forward scenario in 3 s of reference
+  const std::string first = runFolder("offline-planned"), second = runFolder("offline-saved");
+  const WalkSummary a = walk(planning, "offline-planned");
+  WalkConfig saved = planning;
+  saved.offlinePlan = first + "/offline/trajectory.csv";
+  const WalkSummary b = walk(saved, "offline-saved");
+  EXPECT_FALSE(a.fell);
+  EXPECT_FALSE(b.fell);
+  EXPECT_NEAR(a.planDeviation, b.planDeviation, 1e-3);
+  EXPECT_NEAR(a.distance, b.distance, 1e-3);
+  const auto x = experiments::readTimeseries(first + "/timeseries.csv", {"x", "y"});
+  const auto y = experiments::readTimeseries(second + "/timeseries.csv", {"x", "y"});
+  ASSERT_EQ(x.at("x").size(), y.at("x").size());
+  EXPECT_NEAR(x.at("x").back(), y.at("x").back(), 1e-3);
+  EXPECT_FALSE(std::filesystem::exists(second + "/offline"));  // nothing planned
+  std::printf("offline plan walked from its file: plan deviation %.4f m (planned in process %.4f m)\n", b.planDeviation,
+              a.planDeviation);
+
+  const auto refused = [](const WalkConfig& c) {
+    try {
+      c.validate();
+      experiments::runWalk(c, runFolder("offline-refused"));
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  WalkConfig notOffline = saved;
+  notOffline.scenario = "forward";
+  EXPECT_NE(refused(notOffline).find("offline_plan"), std::string::npos);
+  WalkConfig missing = saved;
+  missing.offlinePlan = first + "/no-such.csv";
+  EXPECT_NE(refused(missing).find("an existing trajectory.csv"), std::string::npos);
+  WalkConfig otherScenario = saved;
+  otherScenario.timeScale = 1.0;  // the plan is of the 3 s version
+  EXPECT_NE(refused(otherScenario).find("a plan of offline_scenario 'forward'"), std::string::npos) << refused(otherScenario);
+}
+
 TEST(WalkConfig, BadInputIsNamed) {
   try {
     robot::config::parse<WalkConfig>("controller:\n  wbc:\n    kd: -2\n", "walk.yaml");

@@ -40,6 +40,56 @@ TEST(Offline, AWholeScenarioIsPlannedOnceWithHardConstraintsAndWrittenOut) {
   const std::string meta((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
   EXPECT_NE(meta.find("\"ok\": true"), std::string::npos);
   EXPECT_NE(meta.find("\"nodes\": 200"), std::string::npos);
+  // read back (what solo12_walk --offline-plan walks): every value to the file's 10 digits
+  const OfflineTrajectory back = readTrajectory(dir + "/trajectory.csv");
+  EXPECT_TRUE(back.plan.ok);
+  EXPECT_NEAR(back.dt, t.dt, 1e-12);
+  ASSERT_EQ(back.plan.states.size(), p.states.size());
+  ASSERT_EQ(back.plan.forceTrajectory.size(), p.forceTrajectory.size());
+  for (std::size_t k = 0; k < p.states.size(); ++k) {
+    EXPECT_LE((back.plan.states[k] - p.states[k]).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + p.states[k].cwiseAbs().maxCoeff())) << k;
+    EXPECT_EQ(back.plan.contacts[k], p.contacts[k]) << k;
+    for (int i = 0; i < kFeet; ++i) {
+      EXPECT_LE((back.plan.footholds[k][i] - p.footholds[k][i]).norm(), 1e-9) << k;
+      if (k < p.forceTrajectory.size()) EXPECT_LE((back.plan.forceTrajectory[k][i] - p.forceTrajectory[k][i]).norm(), 1e-7) << k;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A file that is not a trajectory is an error naming the file, the line and the problem.
+TEST(Offline, ABadTrajectoryFileIsAnErrorNamingItsLine) {
+  const std::string dir = ::testing::TempDir() + "/offline_bad";
+  std::filesystem::create_directories(dir);
+  const auto error = [&](const std::string& text) {
+    std::ofstream(dir + "/trajectory.csv") << text;
+    try {
+      readTrajectory(dir + "/trajectory.csv");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("t,x\n0,1\n").find("trajectory.csv:1: not a trajectory.csv"), std::string::npos);
+  OfflineTrajectory t;
+  t.dt = 0.02;
+  for (int k = 0; k < 3; ++k) {
+    t.plan.states.push_back(Vector12::Zero());
+    t.plan.reference.push_back(Vector12::Zero());
+    t.plan.contacts.push_back({true, true, true, true});
+    t.plan.footholds.push_back(zeroFeet());
+    if (k < 2) t.plan.forceTrajectory.push_back(zeroFeet());
+  }
+  writeTrajectory(t, dir, "test");
+  std::ifstream in(dir + "/trajectory.csv");
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = good.substr(0, good.find('\n') + 1);
+  EXPECT_EQ(error(good), "no error");
+  EXPECT_NE(error(header + "0,1,1\n").find("trajectory.csv:2: 3 columns"), std::string::npos);
+  std::string nan = good;
+  nan.replace(nan.rfind('0'), 1, "nan");
+  EXPECT_NE(error(nan).find("trajectory.csv:4: 'nan' is not a number"), std::string::npos) << error(nan);
+  EXPECT_NE(error(header).find("at least two rows"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

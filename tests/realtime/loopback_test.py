@@ -4,7 +4,9 @@ board's clock, packets refused); tick overruns are counted and reported, not ass
 makes them, and the point is that they are survived and counted).
 
 Run by ctest (realtime.*) with SOLO_BIN_DIR and SOLO_TEST_SCRATCH set; RUN_SERIAL: a real-time test
-does not share the machine with another test.
+does not share the machine with another test. Each test first measures whether this machine can give
+the two processes the CPU their 1 kHz loops need; when it cannot (other load beside the suite), the test
+is skipped with the measured reason instead of failing for the load.
 """
 import json
 import os
@@ -24,6 +26,39 @@ SCRATCH = os.environ.get("SOLO_TEST_SCRATCH", "/tmp/solo12-realtime")
 
 MAGIC, VERSION = 0x50323153, 1
 COMMAND_BYTES, SENSOR_BYTES = 262, 172
+
+
+# A probe that spins for PROBE_SECONDS must get at least this share of one core, on every core a run uses
+# (the controller's tick and MPC threads, the emulator's cycle): else the machine is too busy for 1 kHz.
+PROBE_SECONDS, MIN_CPU_SHARE = 0.3, 0.85
+
+
+def cpu_share_per_core(cores=2):
+    """The least CPU share that `cores` processes spinning at once get over PROBE_SECONDS (0..1)."""
+    def spin(conn):
+        wall0, cpu0 = time.monotonic(), time.process_time()
+        while time.monotonic() - wall0 < PROBE_SECONDS:
+            pass
+        conn.send((time.process_time() - cpu0) / (time.monotonic() - wall0))
+    import multiprocessing
+    ctx = multiprocessing.get_context("fork")
+    pipes = [ctx.Pipe() for _ in range(cores)]
+    procs = [ctx.Process(target=spin, args=(child,)) for _, child in pipes]
+    for p in procs:
+        p.start()
+    shares = [parent.recv() for parent, _ in pipes]
+    for p in procs:
+        p.join()
+    return min(shares)
+
+
+@pytest.fixture(autouse=True)
+def machine_can_keep_real_time():
+    share = cpu_share_per_core(min(2, os.cpu_count() or 1))
+    load = os.getloadavg()[0]
+    if share < MIN_CPU_SHARE:
+        pytest.skip("this machine is too busy for 1 kHz timing: two spinning probes got %.2f of a core each "
+                    "(need %.2f; 1-minute load %.1f on %d cores)" % (share, MIN_CPU_SHARE, load, os.cpu_count()))
 
 
 def free_port():

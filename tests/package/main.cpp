@@ -1,5 +1,10 @@
-// Uses every exported target of an installed solo12: the model from the installed URDF (robot), one
-// MPC update by DDP and one by Ipopt (ocp), a short closed-loop walk in Bullet (wbc, sim, experiments).
+// An example program on the installed CMake package (copy this folder to start your own): the model from
+// the installed URDF (robot), one MPC update by DDP and one by Ipopt (ocp), a short closed-loop walk in
+// Bullet (wbc, sim, experiments). Its CMakeLists.txt is all a project needs:
+//   find_package(solo12 REQUIRED)
+//   target_link_libraries(main PRIVATE solo::experiments)
+//   target_compile_definitions(main PRIVATE SOLO12_DATA_DIR="${solo12_DATA_DIR}")
+// and main() points the library at the package's data (the URDF, the configs) before anything else.
 #include <cstdio>
 #include <filesystem>
 
@@ -10,9 +15,10 @@
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: consumer OUT_DIR\n");
+    std::fprintf(stderr, "usage: main OUT_DIR\n");
     return 2;
   }
+  robot::solo12::setDataDirectory(SOLO12_DATA_DIR);
   const robot::Model model = robot::solo12::loadModel();
   std::printf("model %s: nq %d, nv %d\n", robot::solo12::defaultUrdfPath().c_str(), model.nq, model.nv);
 
