@@ -8,8 +8,8 @@ include(GoogleTest)
 # One executable per test file: tests/<layer>/<unit>_test.cpp → <layer>_<unit>_test, linked to that
 # layer's library; its label is `unit` unless named in SOLO_TEST_LABELS.
 set(SOLO_TEST_LABELS
-  experiments_walk_test=closed-loop experiments_sweep_test=system experiments_fuzz_test=unit
-  ocp_closed_loop_test=closed-loop wbc_closed_loop_test=closed-loop sim_bullet_simulation_test=unit)
+  experiments_walk_test=closed-loop ocp_mpc_test=closed-loop  # walks in Bullet; MPCs on the centroidal plant
+  experiments_sweep_test=system experiments_fuzz_test=system)  # the tools' runs; thousands of mutated inputs
 set(SOLO_TEST_TIMEOUTS closed-loop=1200 system=900 unit=120 realtime=300)
 
 function(solo_test_label name out)

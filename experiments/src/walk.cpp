@@ -212,7 +212,7 @@ class ContactMetrics : public TickObserver {
 /// and the final horizontal distance (m).
 class PlanDeviation : public TickObserver {
  public:
-  PlanDeviation(std::vector<Vector3> planned, double dt) : planned(std::move(planned)), dt_(dt) {}
+  PlanDeviation(std::vector<Vector3> plannedCom, double dt) : planned(std::move(plannedCom)), dt_(dt) {}
   bool onTick(const Tick& tick) override {
     if (planned.empty() || tick.record->walkTime < 0.0) return true;
     const Vector3 position = tick.truth->q.head<3>();
