@@ -7,6 +7,9 @@
 # _nomalloc variant of every PUBLIC dependency that has one, for the no-allocation tests.
 function(solo_add_layer name)
   cmake_parse_arguments(ARG "NOMALLOC" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "solo_add_layer(${name}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
   set(variants ${name})
   if(ARG_NOMALLOC AND SOLO_BUILD_TESTS)
     list(APPEND variants ${name}_nomalloc)

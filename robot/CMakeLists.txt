@@ -15,9 +15,9 @@ solo_add_layer(robot NOMALLOC
   SOURCES src/spatial.cpp src/model.cpp src/kinematics.cpp src/dynamics.cpp src/centroidal.cpp src/configuration.cpp
           src/solo12.cpp src/statics.cpp src/interface.cpp src/estimator.cpp
   PUBLIC Eigen3::Eigen solo::config
-  PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} PkgConfig::TINYXML)
-# The data (URDF, configs): the source tree while it exists, else beside the installed binary
-# (robot::solo12::dataDirectory()).
+  PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} PkgConfig::TINYXML ${CMAKE_DL_LIBS})
+# The data (URDF, configs): share/solo12 beside an installed binary's bin/, else the source tree while it
+# exists (robot::solo12::dataDirectory(), which locates its own binary with dladdr).
 foreach(target robot robot_nomalloc)
   if(TARGET ${target})
     target_compile_definitions(${target} PRIVATE SOLO_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}"

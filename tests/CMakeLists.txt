@@ -10,7 +10,7 @@ include(GoogleTest)
 set(SOLO_TEST_LABELS
   experiments_walk_test=closed-loop ocp_mpc_test=closed-loop  # walks in Bullet; MPCs on the centroidal plant
   experiments_sweep_test=system experiments_fuzz_test=system)  # the tools' runs; thousands of mutated inputs
-set(SOLO_TEST_TIMEOUTS closed-loop=1200 system=900 unit=120 realtime=300)
+set(SOLO_TEST_TIMEOUTS closed-loop=1200 system=900 unit=120 realtime=300)  # s, per test (a sanitizer build: × 4)
 
 function(solo_test_label name out)
   set(label unit)
@@ -25,7 +25,11 @@ endfunction()
 function(solo_test_timeout label out)
   foreach(entry ${SOLO_TEST_TIMEOUTS})
     if(entry MATCHES "^${label}=(.*)$")
-      set(${out} ${CMAKE_MATCH_1} PARENT_SCOPE)
+      set(seconds ${CMAKE_MATCH_1})
+      if(SOLO_SANITIZE)
+        math(EXPR seconds "${seconds} * 4")
+      endif()
+      set(${out} ${seconds} PARENT_SCOPE)
     endif()
   endforeach()
 endfunction()
@@ -138,8 +142,9 @@ foreach(case ten_second_real_time_walk_over_loopback five_percent_packet_loss th
              link_falls_silent fuzzed_packets_are_refused fuzz_at_both_ends)
   add_test(NAME realtime.${case}
            COMMAND /usr/bin/python3 -m pytest -q -s -rs -p no:cacheprovider -k ${case} ${CMAKE_CURRENT_SOURCE_DIR}/realtime/loopback_test.py)
-  # a machine too busy for the timing: pytest skips the test with the measured reason, ctest says Skipped
-  solo_test_properties(realtime.${case} realtime RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "[0-9]+ skipped")
+  # a machine too busy for the timing: pytest skips the test with the measured reason and, when every test
+  # it ran was skipped, exits 77 (tests/realtime/conftest.py): ctest says Skipped; a failure stays a failure
+  solo_test_properties(realtime.${case} realtime RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
   set_tests_properties(realtime.${case} PROPERTIES
                        ENVIRONMENT "SOLO_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};SOLO_TEST_SCRATCH=${CMAKE_BINARY_DIR}/test-scratch/realtime")
 endforeach()

@@ -226,9 +226,9 @@ RunSummary runOnRobot(const RunConfig& config, const std::string& outDir, const 
                          "tick_histogram.csv", "tick_jitter.svg"});
   const long ticks = std::lround((config.controller.hold + duration) / dt);
   detail::TimeseriesWriter series(outDir + "/timeseries.csv", true, outDir + "/tick_timing.csv");
-  detail::TrackingMetrics tracking(profile, duration);
+  detail::TrackingMetrics tracking(profile, duration, false);
   TimingRecorder timing(ticks);
-  detail::StopWhenDown down(progress);
+  detail::StopWhenDown down(progress, controller);
   if (progress) progress("waiting for the board at " + config.link.boardHost + ":" + std::to_string(config.link.boardPort));
   try {
     link.connect(stop);

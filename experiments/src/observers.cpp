@@ -227,7 +227,7 @@ double half(const std::array<double, 2>& range) { return range[1] >= range[0] ? 
 
 }  // namespace
 
-TrackingMetrics::TrackingMetrics(const ocp::VelocityProfile& commanded, double duration) {
+TrackingMetrics::TrackingMetrics(const ocp::VelocityProfile& commanded, double duration, bool truth) : truth_(truth) {
   for (int c = 0; c < 3; ++c) tracking_[c] = holdPhase(commanded, c, duration);
   commanded_ = describeCommand(tracking_);
   int lead = 0;  // the first commanded component (v_x when none is: standing, the whole walk)
@@ -238,8 +238,7 @@ TrackingMetrics::TrackingMetrics(const ocp::VelocityProfile& commanded, double d
 
 bool TrackingMetrics::onTick(const Tick& tick) {
   const wbc::TickRecord& r = *tick.record;
-  truth_ = tick.truth != nullptr;
-  const BaseMotion m = BaseMotion::of(tick, true);
+  const BaseMotion m = BaseMotion::of(tick, truth_);
   if (r.walkTime >= 0.0) {
     if (tick.index > 0) distance_ += (m.position - lastPosition_).head<2>().norm();
     walked_ = r.walkTime + tick.dt;
@@ -290,7 +289,9 @@ bool StopWhenDown::onTick(const Tick& tick) {
   if (!fell) return true;
   down_ = true;
   if (progress_) {
-    progress_((tick.truth ? "fell at t = " : "damping at t = ") + std::to_string(r.time) + " s (" + wbc::toString(r.mode) + ")");
+    const std::string& why = controller_.stats().dampingReason;
+    progress_((tick.truth ? "fell at t = " : "damping at t = ") + std::to_string(r.time) + " s (" + wbc::toString(r.mode) +
+              (why.empty() ? "" : ": " + why) + ")");
   }
   return false;
 }

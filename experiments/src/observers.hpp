@@ -82,8 +82,9 @@ class TimeseriesWriter : public TickObserver {
 /// simulation and the estimate on hardware (source()).
 class TrackingMetrics : public TickObserver {
  public:
-  /// `commanded`: the reference the hold phases are read from; `duration`: s of walking.
-  TrackingMetrics(const ocp::VelocityProfile& commanded, double duration);
+  /// `commanded`: the reference the hold phases are read from; `duration`: s of walking; `truth`: the
+  /// run has a ground truth (a simulation).
+  TrackingMetrics(const ocp::VelocityProfile& commanded, double duration, bool truth);
   bool onTick(const Tick& tick) override;
   /// The results so far, into the summary's fields.
   void finish(WalkSummary& s) const;
@@ -117,15 +118,17 @@ class ProgressReporter : public TickObserver {
 };
 
 /// Ends the run when the controller enters its damping mode or, in a simulation, the robot falls
-/// (kFallHeight, kFallTilt); says why through `progress`.
+/// (kFallHeight, kFallTilt); says why through `progress` (the controller's damping reason).
 class StopWhenDown : public TickObserver {
  public:
-  explicit StopWhenDown(std::function<void(const std::string&)> progress) : progress_(std::move(progress)) {}
+  StopWhenDown(std::function<void(const std::string&)> progress, const wbc::Controller& controller)
+      : progress_(std::move(progress)), controller_(controller) {}
   bool onTick(const Tick& tick) override;
   bool down() const { return down_; }
 
  private:
   std::function<void(const std::string&)> progress_;
+  const wbc::Controller& controller_;
   bool down_ = false;
 };
 

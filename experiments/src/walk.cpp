@@ -67,8 +67,6 @@ void WalkConfig::validate() const {
   require(isNamed(offlineScenario), "offline_scenario", offlineScenario, "forward, s-curve, stand or turn");
   validateScenario(scenario == "offline" ? offlineScenario : scenario, knots, timeScale);
   require(offlinePlan.empty() || scenario == "offline", "offline_plan", offlinePlan, "empty unless scenario: offline");
-  require(offlinePlan.empty() || std::filesystem::is_regular_file(offlinePlan), "offline_plan", offlinePlan,
-          "an existing trajectory.csv (written by solo12_offline_trajectory)");
   require(duration >= 0.0 && duration <= 3600.0, "duration", duration, "in [0, 3600] s");
   const ocp::VelocityProfile reference = profile();
   controller.validate();
@@ -309,6 +307,8 @@ ocp::OfflineTrajectory offlinePlan(const WalkConfig& config, const robot::Model&
                                    const std::string& outDir, const std::string& command,
                                    const std::function<void(const std::string&)>& progress) {
   if (!config.offlinePlan.empty()) {
+    robot::config::require(std::filesystem::is_regular_file(config.offlinePlan), "offline_plan", config.offlinePlan,
+                           "an existing trajectory.csv (written by solo12_offline_trajectory)");
     ocp::OfflineTrajectory plan = ocp::readTrajectory(config.offlinePlan);
     const double planned = static_cast<double>(plan.plan.states.size() - 1) * plan.dt;
     robot::config::require(std::abs(planned - profile.duration()) <= plan.dt, "offline_plan", config.offlinePlan,
@@ -335,7 +335,9 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
                     const std::function<void(const std::string&)>& progress, const std::atomic<bool>* stop) {
   config.validate();
   std::filesystem::create_directories(outDir);
-  robot::config::save(config, outDir + "/config.yaml");
+  WalkConfig resolved = config;  // what ran, readable from anywhere: a saved plan by its absolute path
+  if (!resolved.offlinePlan.empty()) resolved.offlinePlan = std::filesystem::absolute(resolved.offlinePlan).string();
+  robot::config::save(resolved, outDir + "/config.yaml");
   const robot::Model model = robot::solo12::loadModel();
   const ocp::VelocityProfile commanded = config.profile();  // offline: the planned scenario's
   ocp::VelocityProfile profile = commanded;
@@ -367,11 +369,11 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   const double dt = config.sim.controlPeriod;
   ReplayRecorder replay(model, kReplayFrameSeconds);
   detail::TimeseriesWriter series(outDir + "/timeseries.csv", false);
-  detail::TrackingMetrics tracking(commanded, duration);
+  detail::TrackingMetrics tracking(commanded, duration, true);
   ContactMetrics contacts(model, config.controller, replay);
   PlanDeviation deviation(planned, plannedDt);
   FigureSeries figures(replay);
-  detail::StopWhenDown down(progress);
+  detail::StopWhenDown down(progress, controller);
   detail::ProgressReporter reporter(progress, [](const Tick& tick) {
     const wbc::TickRecord& r = *tick.record;
     const BaseMotion m = BaseMotion::of(tick, true);

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,7 +20,7 @@
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   std::string which, out, slurmOptions, exportDir;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::optional<int> jobsOption;
   bool slurm = false, mergeOnly = false;
   std::string shipped;
   std::error_code ec;
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
                               "results.csv / results.md with SVG figures and a notebook. An interrupted sweep resumes.",
                               "The shipped sweeps:" + shipped + "\n");
   cli.positional("NAME|FILE.yaml", "a shipped sweep (experiments/configs/sweeps/NAME.yaml) or a sweep file", which, true);
-  cli.integer("--jobs", "N", "parallel processes (default: the number of cores)", jobs, 1, 1024);
+  cli.integer("--jobs", "N", "parallel processes (default: the number of cores)", jobsOption, 1, 1024);
   cli.flag("--slurm", "submit a Slurm job array and wait for it (sbatch --wait)", slurm);
   cli.option("--slurm-options", "OPTS", "extra sbatch options", slurmOptions);
   cli.option("--out", "DIR", "output folder (default runs/NAME)", out);
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   cli.option("--export", "DIR", "then execute the notebook (jupyter nbconvert) and write it, outputs and figures "
              "inline, to DIR/NAME.ipynb (notebooks-export/ holds the docs')", exportDir);
   return robot::cli::run(argc, argv, cli, [&] {
+    const int jobs = jobsOption.value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
     const std::string path = fs::exists(which) ? which : experiments::configsDirectory() + "/sweeps/" + which + ".yaml";
     const experiments::Sweep sweep = experiments::Sweep::load(path);
     experiments::SweepOptions o;

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "experiments/hardware.hpp"
@@ -16,8 +17,8 @@ void requestStop(int) { stopRequested = true; }
 
 int main(int argc, char** argv) {
   std::string configPath = experiments::configsDirectory() + "/run.yaml", board, scenario, variant, solver, out;
-  int localPort = -1;
-  double duration = -1.0;
+  std::optional<int> localPort;
+  std::optional<double> duration;
   robot::cli::CommandLine cli(
       "solo12_run",
       "The walking controller (estimator, MPC in its own thread, WBC, safety, fallback chain) at 1 kHz on the\n"
@@ -39,13 +40,13 @@ int main(int argc, char** argv) {
       const std::size_t colon = board.rfind(':');
       if (colon == std::string::npos) throw robot::cli::UsageError("--board '" + board + "': expected HOST:PORT");
       config.link.boardHost = board.substr(0, colon);
-      config.link.boardPort = static_cast<int>(robot::cli::CommandLine::toNumber("--board's port", board.substr(colon + 1)));
+      config.link.boardPort = robot::cli::CommandLine::toInteger("--board's port", board.substr(colon + 1), 1, 65535);
     }
-    if (localPort >= 0) config.link.localPort = localPort;
+    if (localPort) config.link.localPort = *localPort;
     if (!scenario.empty()) config.scenario = scenario;
     if (!variant.empty()) config.controller.variant = choice<ocp::Variant>("--variant", variant);
     if (!solver.empty()) config.controller.solver = choice<wbc::Solver>("--solver", solver);
-    if (duration >= 0.0) config.duration = duration;
+    if (duration) config.duration = *duration;  // (validated with the config, naming the key)
     const std::string mpc = std::string(robot::config::name(config.controller.variant)) + "-" +
                             robot::config::name(config.controller.solver);
     if (out.empty()) out = "runs/run-" + config.scenario + "-" + mpc;
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
         &stopRequested);
     std::printf("%s: %s after %.2f s of walking; %ld ticks, %ld overruns; period p50 %.3f p99 %.3f max %.3f ms; compute p99 %.3f ms\n"
                 "  link: %ld sensor packets, %ld refused, board reports %u commands lost; MPC median %.2f ms, p99 %.2f ms;"
-                " fallbacks %d DDP, %d shifted\nwrote %s/{config.yaml,timeseries.csv,mpc.csv,summary.json,tick_timing.csv,tick_jitter.svg}\n",
+                " fallbacks %d DDP, %d shifted\nwrote %s/{config.yaml,timeseries.csv,tick_timing.csv,mpc.csv,summary.json,tick_histogram.csv,tick_jitter.svg}\n",
                 s.mpc.c_str(), s.completed ? "completed" : ("stopped: " + s.dampingReason).c_str(), s.walkedSeconds, s.ticks,
                 s.overruns, 1e3 * s.period.p50, 1e3 * s.period.p99, 1e3 * s.period.max, 1e3 * s.compute.p99,
                 s.link.sensorPackets, s.link.refused.total(), static_cast<unsigned>(s.link.boardPacketLoss), 1e3 * s.solveMedian,

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "experiments/walk.hpp"
@@ -15,7 +16,7 @@ void requestStop(int) { stopRequested = true; }  // the run ends at the next tic
 
 int main(int argc, char** argv) {
   std::string configPath = experiments::configsDirectory() + "/walk.yaml", scenario, variant, solver, offlinePlan, out;
-  double duration = -1.0;
+  std::optional<double> duration;
   robot::cli::CommandLine cli(
       "solo12_walk",
       "A closed-loop walk of the Solo-12 in Bullet, written to a run folder (config.yaml, timeseries.csv,\n"
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
     if (!variant.empty()) config.controller.variant = choice<ocp::Variant>("--variant", variant);
     if (!solver.empty()) config.controller.solver = choice<wbc::Solver>("--solver", solver);
     if (!offlinePlan.empty()) config.offlinePlan = offlinePlan;
-    if (duration >= 0.0) config.duration = duration;
+    if (duration) config.duration = *duration;  // (validated with the config, naming the key)
     const std::string mpc = std::string(robot::config::name(config.controller.variant)) + "-" +
                             robot::config::name(config.controller.solver);
     if (out.empty()) out = "runs/walk-" + config.scenario + "-" + mpc;

@@ -10,27 +10,24 @@ namespace ocp {
 
 using robot::skew;
 
+// (the names are the config's: robot::config::EnumNames in ocp/config.hpp)
 Variant parseVariant(const std::string& name) {
-  if (name == "linear") return Variant::Linear;
-  if (name == "nonlinear") return Variant::Nonlinear;
-  if (name == "footsteps") return Variant::Footsteps;
-  throw std::invalid_argument("unknown MPC variant '" + name + "' (known: linear, nonlinear, footsteps)");
+  try {
+    return robot::config::fromName<Variant>(name, "variant");
+  } catch (const robot::config::ConfigError&) {
+    throw std::invalid_argument("unknown MPC variant '" + name + "' (known: " + robot::config::names<Variant>() + ")");
+  }
 }
 
 SolveClock parseSolveClock(const std::string& name) {
-  if (name == "model") return SolveClock::Model;
-  if (name == "wall") return SolveClock::Wall;
-  throw std::invalid_argument("unknown solve clock '" + name + "' (known: model, wall)");
+  try {
+    return robot::config::fromName<SolveClock>(name, "timing");
+  } catch (const robot::config::ConfigError&) {
+    throw std::invalid_argument("unknown solve clock '" + name + "' (known: " + robot::config::names<SolveClock>() + ")");
+  }
 }
 
-std::string variantName(Variant v) {
-  switch (v) {
-    case Variant::Linear: return "linear";
-    case Variant::Nonlinear: return "nonlinear";
-    case Variant::Footsteps: return "footsteps";
-  }
-  return "?";
-}
+std::string variantName(Variant v) { return robot::config::name(v); }
 
 RobotConstants RobotConstants::fromModel(const robot::Model& model, const Eigen::VectorXd& qj) {
   robot::Data data(model);

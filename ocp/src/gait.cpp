@@ -5,9 +5,9 @@
 namespace ocp {
 
 GaitType parseGait(const std::string& name) {
-  if (name == "static") return GaitType::Static;
-  if (name == "trot") return GaitType::Trot;
-  if (name == "walk") return GaitType::Walk;
+  for (const auto& [gait, candidate] : robot::config::EnumNames<GaitType>::table) {
+    if (name == candidate) return gait;
+  }
   if (name == "pace" || name == "bound") {
     throw std::invalid_argument("gait '" + name + "' is not offered: with this MPC and WBC the robot falls within a second "
                                 "(measured); known: static, trot, walk");

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
+#include <limits>
 
 #include "centroidal_nlp.hpp"
 #include "ipopt_common.hpp"
@@ -77,7 +79,7 @@ void writeTrajectory(const OfflineTrajectory& t, const std::string& directory, c
   std::filesystem::create_directories(directory);
   std::ofstream csv(directory + "/trajectory.csv");
   if (!csv) throw std::runtime_error(directory + "/trajectory.csv: cannot write");
-  csv << trajectoryHeader() << "\n" << std::setprecision(10);
+  csv << trajectoryHeader() << "\n" << std::setprecision(std::numeric_limits<double>::max_digits10);  // lossless
   for (std::size_t k = 0; k < p.states.size(); ++k) {
     csv << k * t.dt;
     for (int i = 0; i < kFeet; ++i) csv << "," << int(p.contacts[k][i]);
@@ -156,13 +158,19 @@ OfflineTrajectory readTrajectory(const std::string& csvPath) {
   if (times.size() < 2) throw std::runtime_error(csvPath + ": a trajectory needs at least two rows");
   t.dt = times[1] - times[0];
   for (std::size_t k = 1; k < times.size(); ++k) {
-    if (!(t.dt > 0.0) || std::abs(times[k] - times[k - 1] - t.dt) > 1e-9) {
+    if (!(t.dt > 0.0) || std::abs(times[k] - times[k - 1] - t.dt) > 1e-9 * t.dt) {
       throw std::runtime_error(csvPath + ":" + std::to_string(k + 2) + ": t = " + std::to_string(times[k]) +
                                " breaks the constant node spacing " + std::to_string(t.dt) + " s");
     }
   }
   p.forceTrajectory.pop_back();  // forces of nodes 0..N-1 (the last row's are zero)
   if (!p.forceTrajectory.empty()) p.forces = p.forceTrajectory.front();
+  // the plan's own verdict, when its metadata.json is beside it: a failed plan is not walked
+  std::ifstream meta(std::filesystem::path(csvPath).parent_path() / "metadata.json");
+  const std::string metadata((std::istreambuf_iterator<char>(meta)), std::istreambuf_iterator<char>());
+  if (metadata.find("\"ok\": false") != std::string::npos) {
+    throw std::runtime_error(csvPath + ": its metadata.json says the plan failed (\"ok\": false): not a plan to walk");
+  }
   p.ok = true;
   p.status = "read from file";
   return t;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "ocp/offline.hpp"
@@ -12,7 +13,7 @@
 
 int main(int argc, char** argv) {
   std::string scenario = "forward", variant = "footsteps", out;
-  int prefaultMb = -1;  // -1: by the nodes
+  std::optional<int> prefaultMb;  // empty: by the nodes
   robot::cli::CommandLine cli("solo12_offline_trajectory",
                               "Plans a whole scenario once with the hard-constraint Ipopt NLP and writes trajectory.csv and\n"
                               "metadata.json (walk it in Bullet: solo12_walk --scenario offline --offline-plan DIR/trajectory.csv).");
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
     const int nodes = static_cast<int>(profile.duration() / f.config().dt);
     // The plan's heap (about 80 kB per node, the 500-node plan's peak 40 MB) faulted in first: its first
     // touch, 4 kB per page fault, would otherwise be about 40 % of the plan on this VM.
-    const std::size_t prefault = prefaultMb >= 0 ? static_cast<std::size_t>(prefaultMb) << 20 : nodes * std::size_t{80} << 10;
+    const std::size_t prefault = prefaultMb ? static_cast<std::size_t>(*prefaultMb) << 20 : nodes * std::size_t{80} << 10;
     robot::realtime::prefaultHeap(prefault);
     std::printf("planning '%s' (%.1f s, %d nodes) with the %s variant...\n", scenario.c_str(), profile.duration(), nodes,
                 variant.c_str());

@@ -1,5 +1,7 @@
 #include "robot/solo12.hpp"
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -21,11 +23,14 @@ void setDataDirectory(const std::string& dir) { chosenDataDirectory() = dir; }
 std::string dataDirectory() {
   if (!chosenDataDirectory().empty()) return chosenDataDirectory();
   if (const char* dir = std::getenv("SOLO12_DATA_DIR"); dir && *dir) return dir;
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const std::filesystem::path installed = (exe.parent_path() / SOLO_INSTALL_RELATIVE_DATA_DIR).lexically_normal();
-    if (holdsData(installed)) return installed.string();
+  // the file this code was loaded from: the executable it is linked into (static libraries), or a
+  // shared object such as the Python module, not the program that loaded it
+  Dl_info self{};
+  if (dladdr(reinterpret_cast<void*>(&dataDirectory), &self) != 0 && self.dli_fname && *self.dli_fname) {
+    std::error_code ec;
+    const std::filesystem::path file = std::filesystem::canonical(self.dli_fname, ec);
+    const std::filesystem::path installed = (file.parent_path() / SOLO_INSTALL_RELATIVE_DATA_DIR).lexically_normal();
+    if (!ec && holdsData(installed)) return installed.string();
   }
   if (holdsData(SOLO_SOURCE_DATA_DIR)) return SOLO_SOURCE_DATA_DIR;
   return SOLO_INSTALL_DATA_DIR;

@@ -6,6 +6,8 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,8 +30,8 @@ double percentile(std::vector<double> v, double p) {
 
 int main(int argc, char** argv) {
   std::string configPath = robot::solo12::dataDirectory() + "/sim/configs/emulator.yaml", out = "runs/board-emulator";
-  double port = -1.0, latencyMs = -1.0, jitterMs = -1.0, loss = -1.0, seed = -1.0, seconds = 0.0;
-  int rtPriority = 70;
+  std::optional<int> port, seed, priority;
+  std::optional<double> latencyMs, jitterMs, loss, duration;
   robot::cli::CommandLine cli(
       "solo12_board_emulator",
       "The Solo-12's master board, emulated: the Bullet simulation paced at real time (1 kHz cycles on the\n"
@@ -39,24 +41,26 @@ int main(int argc, char** argv) {
       "It prints 'listening on HOST:PORT' when ready. Exit status 0; 1 on an error or a bad value; 2 on a bad\n"
       "argument.\n");
   cli.option("--config", "FILE", "emulator config (default " + configPath + "); unknown keys are errors", configPath);
-  cli.number("--port", "N", "UDP port to listen on (config: port)", port);
+  cli.integer("--port", "N", "UDP port to listen on (config: port)", port, 0, 65535);
   cli.number("--latency-ms", "X", "one-way delay added to every datagram, each direction", latencyMs);
   cli.number("--jitter-ms", "X", "a further uniform [0, X] ms per datagram", jitterMs);
   cli.number("--loss", "F", "fraction of datagrams dropped, each direction", loss);
-  cli.number("--seed", "N", "of the link's draws", seed);
-  cli.number("--duration", "S", "stop after S s of board time (default 0: at SIGINT / SIGTERM)", seconds);
-  cli.integer("--priority", "P", "SCHED_FIFO priority when permitted (default 70; 0: normal scheduler)", rtPriority, 0, 99);
+  cli.integer("--seed", "N", "of the link's draws", seed, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+  cli.number("--duration", "S", "stop after S s of board time (default 0: at SIGINT / SIGTERM)", duration);
+  cli.integer("--priority", "P", "SCHED_FIFO priority when permitted (default 70; 0: normal scheduler)", priority, 0, 99);
   cli.option("--out", "DIR", "truth.csv (Bullet ground truth every 10 ms) and summary.json (default " + out + ")", out);
   return robot::cli::run(argc, argv, cli, [&] {
     auto config = robot::config::load<sim::BoardConfig>(configPath);
     // (a value given on the command line is checked by the config's validate(), naming its key)
-    if (port >= 0.0) config.port = static_cast<int>(port);
-    if (latencyMs >= 0.0) config.latency = 1e-3 * latencyMs;
-    if (jitterMs >= 0.0) config.jitter = 1e-3 * jitterMs;
-    if (loss >= 0.0) config.loss = loss;
-    if (seed >= 0.0) config.seed = static_cast<int>(seed);
+    if (port) config.port = *port;
+    if (latencyMs) config.latency = 1e-3 * *latencyMs;
+    if (jitterMs) config.jitter = 1e-3 * *jitterMs;
+    if (loss) config.loss = *loss;
+    if (seed) config.seed = *seed;
     config.validate();
+    const double seconds = duration.value_or(0.0);
     if (seconds < 0.0) throw robot::cli::UsageError("--duration " + std::to_string(seconds) + ": must be >= 0 s");
+    const int rtPriority = priority.value_or(70);
 
     std::filesystem::create_directories(out);
     robot::config::save(config, out + "/config.yaml");

@@ -232,7 +232,7 @@ TEST(ClosedLoop, ARunStoppedMidwayKeepsWhatItWrote) {
 }
 
 // An offline plan saved by one run (or solo12_offline_trajectory) is walked again from its file: the
-// same walk, to the file's 10 digits; a file that does not fit is refused naming the key.
+// same walk, byte for byte (the file is lossless); a file that does not fit is refused naming the key.
 TEST(ClosedLoop, ASavedOfflinePlanIsWalkedFromItsFile) {
   WalkConfig planning;
   planning.scenario = "offline";
@@ -244,15 +244,14 @@ TEST(ClosedLoop, ASavedOfflinePlanIsWalkedFromItsFile) {
   const WalkSummary b = walk(saved, "offline-saved");
   EXPECT_FALSE(a.fell);
   EXPECT_FALSE(b.fell);
-  EXPECT_NEAR(a.planDeviation, b.planDeviation, 1e-3);
-  EXPECT_NEAR(a.distance, b.distance, 1e-3);
-  const auto x = experiments::readTimeseries(first + "/timeseries.csv", {"x", "y"});
-  const auto y = experiments::readTimeseries(second + "/timeseries.csv", {"x", "y"});
-  ASSERT_EQ(x.at("x").size(), y.at("x").size());
-  EXPECT_NEAR(x.at("x").back(), y.at("x").back(), 1e-3);
+  EXPECT_EQ(a.planDeviation, b.planDeviation);
+  EXPECT_EQ(testing_support::readText(first + "/timeseries.csv"), testing_support::readText(second + "/timeseries.csv"));
   EXPECT_FALSE(std::filesystem::exists(second + "/offline"));  // nothing planned
-  std::printf("offline plan walked from its file: plan deviation %.4f m (planned in process %.4f m)\n", b.planDeviation,
-              a.planDeviation);
+  std::printf("offline plan walked from its file: plan deviation %.4f m, the same time series as planned in process\n",
+              b.planDeviation);
+  // the run folder's config names the plan by its absolute path
+  EXPECT_EQ(robot::config::load<WalkConfig>(second + "/config.yaml").offlinePlan,
+            std::filesystem::absolute(saved.offlinePlan).string());
 
   const auto refused = [](const WalkConfig& c) {
     try {

@@ -40,18 +40,20 @@ TEST(Offline, AWholeScenarioIsPlannedOnceWithHardConstraintsAndWrittenOut) {
   const std::string meta((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
   EXPECT_NE(meta.find("\"ok\": true"), std::string::npos);
   EXPECT_NE(meta.find("\"nodes\": 200"), std::string::npos);
-  // read back (what solo12_walk --offline-plan walks): every value to the file's 10 digits
+  // read back (what solo12_walk --offline-plan walks): lossless
   const OfflineTrajectory back = readTrajectory(dir + "/trajectory.csv");
   EXPECT_TRUE(back.plan.ok);
   EXPECT_NEAR(back.dt, t.dt, 1e-12);
   ASSERT_EQ(back.plan.states.size(), p.states.size());
   ASSERT_EQ(back.plan.forceTrajectory.size(), p.forceTrajectory.size());
   for (std::size_t k = 0; k < p.states.size(); ++k) {
-    EXPECT_LE((back.plan.states[k] - p.states[k]).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + p.states[k].cwiseAbs().maxCoeff())) << k;
+    EXPECT_EQ(back.plan.states[k], p.states[k]) << k;
     EXPECT_EQ(back.plan.contacts[k], p.contacts[k]) << k;
     for (int i = 0; i < kFeet; ++i) {
-      EXPECT_LE((back.plan.footholds[k][i] - p.footholds[k][i]).norm(), 1e-9) << k;
-      if (k < p.forceTrajectory.size()) EXPECT_LE((back.plan.forceTrajectory[k][i] - p.forceTrajectory[k][i]).norm(), 1e-7) << k;
+      EXPECT_EQ(back.plan.footholds[k][i], p.footholds[k][i]) << k;
+      if (k < p.forceTrajectory.size()) {
+        EXPECT_EQ(back.plan.forceTrajectory[k][i], p.forceTrajectory[k][i]) << k;
+      }
     }
   }
   std::filesystem::remove_all(dir);
@@ -73,6 +75,7 @@ TEST(Offline, ABadTrajectoryFileIsAnErrorNamingItsLine) {
   EXPECT_NE(error("t,x\n0,1\n").find("trajectory.csv:1: not a trajectory.csv"), std::string::npos);
   OfflineTrajectory t;
   t.dt = 0.02;
+  t.plan.ok = true;
   for (int k = 0; k < 3; ++k) {
     t.plan.states.push_back(Vector12::Zero());
     t.plan.reference.push_back(Vector12::Zero());
@@ -90,6 +93,10 @@ TEST(Offline, ABadTrajectoryFileIsAnErrorNamingItsLine) {
   nan.replace(nan.rfind('0'), 1, "nan");
   EXPECT_NE(error(nan).find("trajectory.csv:4: 'nan' is not a number"), std::string::npos) << error(nan);
   EXPECT_NE(error(header).find("at least two rows"), std::string::npos);
+  // a plan that failed, by its metadata.json
+  t.plan.ok = false;
+  writeTrajectory(t, dir, "test");
+  EXPECT_NE(error(good).find("says the plan failed"), std::string::npos) << error(good);
   std::filesystem::remove_all(dir);
 }
 

@@ -54,7 +54,7 @@ def cpu_share_per_core(cores=2):
 
 @pytest.fixture(autouse=True)
 def machine_can_keep_real_time():
-    share = cpu_share_per_core(min(2, os.cpu_count() or 1))
+    share = cpu_share_per_core(2)
     load = os.getloadavg()[0]
     if share < MIN_CPU_SHARE:
         pytest.skip("this machine is too busy for 1 kHz timing: two spinning probes got %.2f of a core each "

@@ -75,8 +75,12 @@ class StubMpc final : public ocp::CentroidalMpc {
   ocp::MpcSolution s_;
 };
 
+/// The controller on the fake robot. With a backup it is configured as Ipopt with the DDP fallback (the
+/// stubs stand in for both), without one as a primary alone (fallback off).
 struct Rig {
   explicit Rig(ControllerConfig c, bool withBackup = true) : config(std::move(c)) {
+    config.solver = Solver::Ipopt;
+    config.fallback = withBackup;
     controller = std::make_unique<Controller>(
         model, config, ocp::VelocityProfile::named("stand"), [&, withBackup](const ocp::CentroidalFormulation&) {
           Controller::Solvers s;
@@ -116,6 +120,7 @@ TEST(Controller, HoldsQInitWithRampedStandingTorquesBeforeWalking) {
   rig.run(10);
   EXPECT_EQ(rig.controller->mode(), Mode::Hold);
   EXPECT_EQ(rig.primary->calls, 0);
+  ASSERT_EQ(rig.robot.commands.size(), 10u);
   const robot::JointVector standing = robot::solo12::standingTorques(rig.model, robot::solo12::qInit());
   for (int k = 0; k < 10; ++k) {
     const robot::JointCommand& c = rig.robot.commands[k];
@@ -211,6 +216,27 @@ TEST(Controller, DampsOnANonFiniteReading) {
   rig.run(1);
   EXPECT_EQ(rig.controller->mode(), Mode::Damping);
   EXPECT_EQ(rig.controller->stats().dampingReason, "non-finite sensor reading");
+}
+
+TEST(Controller, DampsOnAFeedForwardOverItsLimit) {
+  ControllerConfig c = quickStart();
+  c.safety.maxFeedForward = 0.05;  // N·m: below what carrying the weight takes
+  Rig rig(c);
+  rig.run(10 + 1);
+  EXPECT_EQ(rig.controller->mode(), Mode::Damping);
+  EXPECT_NE(rig.controller->stats().dampingReason.find("feed-forward torque"), std::string::npos)
+      << rig.controller->stats().dampingReason;
+  EXPECT_TRUE(rig.robot.commands.back().tau.isZero());
+}
+
+TEST(Controller, TheFirstDampingReasonIsKept) {
+  Rig rig(quickStart());
+  rig.run(12);
+  rig.robot.sensors.q[4] = rig.config.safety.upper[1] + 0.1;
+  rig.run(1);
+  rig.robot.sensors.gyro.x() = NAN;
+  rig.run(1);
+  EXPECT_NE(rig.controller->stats().dampingReason.find("joint 4"), std::string::npos);
 }
 
 TEST(Controller, RefusesARobotOfAnotherControlPeriod) {

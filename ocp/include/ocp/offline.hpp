@@ -24,13 +24,15 @@ IpoptSettings offlineSettings(IpoptSettings base = {});
 OfflineTrajectory planOffline(const CentroidalFormulation& f, const VelocityProfile& profile, GaitType gait,
                               const IpoptSettings& settings, double height);
 
-/// Writes trajectory.csv (one row per node: t, contacts, state, reference, forces, footholds) and
-/// metadata.json (status, sizes, timing, the command that made it) into `directory` (created).
+/// Writes trajectory.csv (one row per node: t, contacts, state, reference, forces, footholds; every value
+/// to 17 digits, so that reading it back is lossless) and metadata.json (status, ok, sizes, timing, the
+/// command that made it) into `directory` (created).
 void writeTrajectory(const OfflineTrajectory& t, const std::string& directory, const std::string& command);
 
 /// Reads a trajectory.csv written by writeTrajectory (the columns exactly as it writes them, at least two
-/// rows, Δt from the t column, constant to 1e-9 s): the plan's states, references, forces, footholds and
-/// contacts, `ok` and status "read from file". An error names the file, the line and the problem.
+/// rows, Δt from the t column, constant to 1e-9 Δt): the plan's states, references, forces, footholds and
+/// contacts, `ok` and status "read from file". An error names the file, the line and the problem; a
+/// plan whose metadata.json beside it says "ok": false is refused.
 OfflineTrajectory readTrajectory(const std::string& csvPath);
 
 }  // namespace ocp

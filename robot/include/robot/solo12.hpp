@@ -19,9 +19,9 @@ inline const Vector3 kImuPosition(0.1163, 0.0, 0.02);
 std::string defaultUrdfPath();
 /// The folder of the project's data, laid out as the source tree (robot/models, ocp/configs,
 /// sim/configs, wbc/configs, experiments/configs), the first of: setDataDirectory()'s folder;
-/// $SOLO12_DATA_DIR; share/solo12 beside the running executable's bin/ (an installed tool finds its own
-/// installed data, whatever the prefix, with or without the source tree); the source tree this library
-/// was built from, while it is there; the install prefix configured at build time.
+/// $SOLO12_DATA_DIR; share/solo12 beside the bin/ of the file this library is linked into (an installed
+/// tool finds its own installed data, whatever the prefix, with or without the source tree); the
+/// source tree this library was built from, while it is there; the install prefix configured at build time.
 std::string dataDirectory();
 /// Makes dataDirectory() return `dir` from now on (a program linking the installed package passes the
 /// package's solo12_DATA_DIR; see tests/package/main.cpp). Call it before any other thread starts.

@@ -3,15 +3,17 @@
 //
 //   robot::cli::CommandLine cli("solo12_walk", "A closed-loop walk of the Solo-12 in Bullet.");
 //   cli.option("--config", "FILE", "a walk config", configPath);
-//   cli.number("--duration", "S", "s of walking", duration);
+//   cli.number("--duration", "S", "s of walking", duration);  // a std::optional<double>: empty if not given
 //   return robot::cli::run(argc, argv, cli, [&] { ...; return 0; });
 //
 // `--help` (or -h) prints "usage: ..." and the option table to stdout (exit 0); an unknown option, a
 // missing value or a value that is not a number prints the usage line and the problem to stderr (exit
 // 2); any other exception thrown by the body is printed as "error: ..." (exit 1).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,19 +38,15 @@ class CommandLine {
   void option(const std::string& name, const std::string& value, const std::string& help, std::string& target) {
     add(name, value, help, [&target](const std::string&, const std::string& v) { target = v; });
   }
-  /// --name X into a double (the whole text a finite number, else UsageError naming the option).
-  void number(const std::string& name, const std::string& value, const std::string& help, double& target) {
+  /// --name X into a double (the whole text a finite number, else UsageError naming the option); the
+  /// target stays empty when the option is not given, so that the config's validate() judges any value.
+  void number(const std::string& name, const std::string& value, const std::string& help, std::optional<double>& target) {
     add(name, value, help, [&target](const std::string& n, const std::string& v) { target = toNumber(n, v); });
   }
-  /// --name N into an int in [lo, hi].
-  void integer(const std::string& name, const std::string& value, const std::string& help, int& target, int lo, int hi) {
-    add(name, value, help, [&target, lo, hi](const std::string& n, const std::string& v) {
-      const double x = toNumber(n, v);
-      if (x != static_cast<double>(static_cast<long long>(x)) || x < lo || x > hi) {
-        throw UsageError(n + " '" + v + "': must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-      }
-      target = static_cast<int>(x);
-    });
+  /// --name N into an int in [lo, hi] (else UsageError naming the option and the range).
+  void integer(const std::string& name, const std::string& value, const std::string& help, std::optional<int>& target,
+               int lo, int hi) {
+    add(name, value, help, [&target, lo, hi](const std::string& n, const std::string& v) { target = toInteger(n, v, lo, hi); });
   }
   /// --name (no value) sets target to true.
   void flag(const std::string& name, const std::string& help, bool& target) {
@@ -117,6 +115,14 @@ class CommandLine {
       throw UsageError(e.what());
     }
   }
+  /// The whole text a whole number in [lo, hi], else a UsageError naming the option and the range.
+  static int toInteger(const std::string& option, const std::string& text, int lo, int hi) {
+    const double x = toNumber(option, text);
+    if (!(x >= lo && x <= hi) || x != std::floor(x)) {
+      throw UsageError(option + " '" + text + "': must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return static_cast<int>(x);
+  }
 
  private:
   struct Option {
@@ -144,10 +150,11 @@ class CommandLine {
 /// The enum value named `text` for a command-line option, else a UsageError naming the option and the names.
 template <class E>
 E choice(const std::string& option, const std::string& text) {
-  for (const auto& [e, candidate] : config::EnumNames<E>::table) {
-    if (text == candidate) return e;
+  try {
+    return config::fromName<E>(text, option);
+  } catch (const config::ConfigError&) {
+    throw UsageError(option + " '" + text + "': must be " + config::names<E>());
   }
-  throw UsageError(option + " '" + text + "': must be " + config::names<E>());
 }
 
 /// A tool's main: parses, runs `body` (its return is the exit status) and maps errors to exit statuses

@@ -249,7 +249,7 @@ class Writer {
       for (const auto& item : value) writeValue(out, item);
       out << YAML::EndSeq;
     } else if constexpr (std::is_enum_v<T>) {
-      out << name(value);
+      out << config::name(value);
     } else {
       out << value;
     }
