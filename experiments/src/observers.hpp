@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "experiments/run_loop.hpp"
+#include "sim/bullet_simulation.hpp"
 #include "experiments/walk.hpp"
 #include "run_folder.hpp"
 

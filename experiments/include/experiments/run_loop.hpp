@@ -8,8 +8,11 @@
 #include <vector>
 
 #include "robot/interface.hpp"
-#include "sim/bullet_simulation.hpp"
 #include "wbc/controller.hpp"
+
+namespace sim {
+struct GroundTruth;  // sim/bullet_simulation.hpp: what a simulation knows that a robot does not
+}
 
 namespace experiments {
 

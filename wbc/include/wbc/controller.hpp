@@ -199,8 +199,6 @@ class Controller {
     std::unique_ptr<ocp::CentroidalMpc> primary, backup;
   };
   using SolverFactory = std::function<Solvers(const ocp::CentroidalFormulation& formulation)>;
-  /// The solvers the config names: Ipopt with a DDP fallback (fallback on), or DDP alone.
-  static Solvers configuredSolvers(const ControllerConfig& config, const ocp::CentroidalFormulation& formulation);
 
   Controller(const robot::Model& model, const ControllerConfig& config, ocp::VelocityProfile profile);
   /// The same with other solvers (tests: a stub MPC); `config` still sets the budget, modes and faults.
@@ -222,6 +220,8 @@ class Controller {
 
  private:
   struct Impl;
+  /// The solvers a (validated) config names: Ipopt with a DDP fallback (fallback on), or DDP alone.
+  static Solvers configuredSolvers(const ControllerConfig& config, const ocp::CentroidalFormulation& formulation);
   // the phases of step(), in order
   bool schedule(long walkTick);                      // the mode; the gait's node (true: a new one) and contacts
   void estimate(const robot::SensorData& sensors);   // the base state
