@@ -101,6 +101,11 @@ add_test(NAME tools.solo12_offline_trajectory.RejectsABadPrefault
          COMMAND bash -c "out=$($<TARGET_FILE:solo12_offline_trajectory> --prefault-mb 12x 2>&1); test $? -eq 2 && grep -q \"^error: --prefault-mb '12x' is not a number\" <<< \"$out\" && ! grep -q planning <<< \"$out\" && out=$($<TARGET_FILE:solo12_offline_trajectory> --prefault-mb 2.5 2>&1); test $? -eq 2 && grep -q \"^error: --prefault-mb '2.5': must be a whole number\" <<< \"$out\"")
 solo_test_properties(tools.solo12_offline_trajectory.RejectsABadPrefault system)
 
+# a sweep says which files it wrote, and only those (a sweep with `figures: none` draws no SVG)
+add_test(NAME tools.solo12_experiment.PrintsTheFilesItWrote
+         COMMAND bash -c "rm -rf ${CMAKE_BINARY_DIR}/test-scratch/tools-print && out=$($<TARGET_FILE:solo12_experiment> ${CMAKE_CURRENT_SOURCE_DIR}/experiments/data/tiny-offline.yaml --jobs 1 --out ${CMAKE_BINARY_DIR}/test-scratch/tools-print 2>&1) && grep -q '^wrote .*: results.csv, results.md, tiny-offline.ipynb$' <<< \"$out\" && ! grep -q 'svg' <<< \"$out\"")
+solo_test_properties(tools.solo12_experiment.PrintsTheFilesItWrote system)
+
 # Every tool that solves with Ipopt: Ipopt's task timers are ours (ocp/src/ipopt_timers.cpp), exported by
 # the executable, where libipopt's calls bind; and (not in sanitizer builds) it allocates through tcmalloc
 # (solo_allocator): the dynamic linker binds its malloc there

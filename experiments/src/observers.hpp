@@ -106,7 +106,9 @@ class TrackingMetrics : public TickObserver {
   bool truth_ = false;
 };
 
-/// A progress line once per kProgressPeriod of run time, made by `line` from the tick.
+/// A progress line once per kProgressPeriod of run time, made by `line` from the tick. It runs in the
+/// loop's thread: on hardware that is one formatted string and one print a second inside the 1 kHz
+/// loop (the only ones; the time series is formatted by its logging thread).
 class ProgressReporter : public TickObserver {
  public:
   ProgressReporter(std::function<void(const std::string&)> progress, std::function<std::string(const Tick&)> line)
