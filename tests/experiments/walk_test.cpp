@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "experiments/hardware.hpp"
 #include "robot/robot.hpp"
 #include "sim/bullet_simulation.hpp"
 #include "support/scratch.hpp"
@@ -271,6 +272,12 @@ TEST(ClosedLoop, ASavedOfflinePlanIsWalkedFromItsFile) {
   WalkConfig otherScenario = saved;
   otherScenario.timeScale = 1.0;  // the plan is of the 3 s version
   EXPECT_NE(refused(otherScenario).find("a plan of offline_scenario 'forward'"), std::string::npos) << refused(otherScenario);
+}
+
+TEST(RunConfig, TheShippedRunYamlIsTheDefaults) {
+  const std::string dir = SOLO_EXPERIMENTS_CONFIGS_DIR;
+  EXPECT_EQ(robot::config::toYaml(robot::config::load<experiments::RunConfig>(dir + "/run.yaml")),
+            robot::config::toYaml(experiments::RunConfig{}));
 }
 
 TEST(WalkConfig, BadInputIsNamed) {
