@@ -245,7 +245,7 @@ RunSummary runOnRobot(const RunConfig& config, const std::string& outDir, const 
       const wbc::TickRecord& r = *tick.record;
       char line[200];
       std::snprintf(line, sizeof line, "t = %5.2f s  est. vx = %+.3f (ref %+.3f) m/s  %s  overruns %ld  board loss %u",
-                    r.walkTime, detail::BaseMotion::of(tick, false).velocity.x(), r.reference.vx, wbc::toString(r.mode),
+                    r.walkTime, tick.estimated.velocity.x(), r.reference.vx, wbc::toString(r.mode),
                     target.overruns, static_cast<unsigned>(link.stats().boardPacketLoss));
       return std::string(line);
     });

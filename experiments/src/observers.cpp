@@ -9,7 +9,6 @@
 
 namespace experiments::detail {
 
-using robot::Matrix3;
 using robot::Vector3;
 
 namespace {
@@ -41,35 +40,17 @@ void writeHeader(std::FILE* f) {
 
 }  // namespace
 
-BaseMotion BaseMotion::of(const Tick& tick, bool useTruth) {
-  BaseMotion m;
-  if (useTruth && tick.truth) {
-    const sim::GroundTruth& gt = *tick.truth;
-    const Matrix3 R = Eigen::Quaterniond(gt.q[6], gt.q[3], gt.q[4], gt.q[5]).toRotationMatrix();
-    m.velocity = headingVelocity(R, R * gt.v.head<3>(), R * gt.v.segment<3>(3));
-    m.position = gt.q.head<3>();
-    m.rpy = robot::rpyFromRotation(R);
-  } else {
-    const robot::BaseEstimate& e = tick.record->estimate;
-    const Matrix3 R = e.orientation.toRotationMatrix();
-    m.velocity = headingVelocity(R, e.linearVelocityWorld, R * e.angularVelocity);
-    m.position = e.q.head<3>();
-    m.rpy = e.rpy;
-  }
-  return m;
-}
-
 void TimeseriesRow::fill(const Tick& tick) {
   const wbc::TickRecord& r = *tick.record;
   t = r.time, walkT = r.walkTime, mode = r.mode;
   reference = {r.reference.vx, r.reference.vy, r.reference.wz};
-  const BaseMotion estimated = BaseMotion::of(tick, false);
+  const BaseMotion& estimated = tick.estimated;
   for (int a = 0; a < 3; ++a) {
     estimatedVelocity[a] = estimated.velocity[a];
     estimatedPosition[a] = estimated.position[a], estimatedRpy[a] = estimated.rpy[a];
   }
   if (tick.truth) {
-    const BaseMotion truth = BaseMotion::of(tick, true);
+    const BaseMotion& truth = tick.motion;
     for (int a = 0; a < 3; ++a) velocity[a] = truth.velocity[a], position[a] = truth.position[a], rpy[a] = truth.rpy[a];
     simForces = tick.truth->footForces;
     torque = tick.truth->torques;
@@ -238,7 +219,7 @@ TrackingMetrics::TrackingMetrics(const ocp::VelocityProfile& commanded, double d
 
 bool TrackingMetrics::onTick(const Tick& tick) {
   const wbc::TickRecord& r = *tick.record;
-  const BaseMotion m = BaseMotion::of(tick, truth_);
+  const BaseMotion& m = tick.motion;
   if (r.walkTime >= 0.0) {
     if (tick.index > 0) distance_ += (m.position - lastPosition_).head<2>().norm();
     walked_ = r.walkTime + tick.dt;
@@ -283,7 +264,7 @@ bool StopWhenDown::onTick(const Tick& tick) {
   const wbc::TickRecord& r = *tick.record;
   bool fell = r.mode == wbc::Mode::Damping;
   if (tick.truth) {
-    const BaseMotion m = BaseMotion::of(tick, true);
+    const BaseMotion& m = tick.motion;
     fell = fell || m.position.z() < kFallHeight || std::abs(m.rpy.x()) > kFallTilt || std::abs(m.rpy.y()) > kFallTilt;
   }
   if (!fell) return true;

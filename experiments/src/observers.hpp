@@ -135,11 +135,4 @@ class StopWhenDown : public TickObserver {
   bool down_ = false;
 };
 
-/// The base's heading-frame velocity (forward, lateral, yaw rate), position and roll-pitch-yaw from the
-/// ground truth, or from the estimate without one.
-struct BaseMotion {
-  robot::Vector3 velocity, position, rpy;
-  static BaseMotion of(const Tick& tick, bool useTruth);
-};
-
 }  // namespace experiments::detail

@@ -87,7 +87,6 @@ ocp::VelocityProfile WalkConfig::profile() const {
 
 namespace {
 
-using detail::BaseMotion;
 
 /// Figures are drawn from every this many ticks of walking (10 ms at 1 kHz).
 constexpr long kFigureStride = 10;
@@ -151,7 +150,7 @@ class ContactMetrics : public TickObserver {
       if (fi.z() <= 0.0) continue;
       friction_ = std::max({friction_, std::abs(fi.x()) - mu_ * fi.z(), std::abs(fi.y()) - mu_ * fi.z()});
     }
-    const BaseMotion m = BaseMotion::of(tick, true);
+    const BaseMotion& m = tick.motion;
     const Matrix3 R = Eigen::Quaterniond(gt.q[6], gt.q[3], gt.q[4], gt.q[5]).toRotationMatrix();
     robot::forwardKinematics(model_, truth_, gt.q, gt.v);
     state_.head<3>() = m.position + R * geometry_.robot().comInBase;
@@ -240,7 +239,7 @@ class FigureSeries : public TickObserver {
       replay_.addFrame(r.time, r.walkTime, tick.truth->q, tick.truth->footForces, {r.reference.vx, r.reference.vy, r.reference.wz});
     }
     if (r.walkTime < 0.0 || tick.index % kFigureStride != 0) return true;
-    const BaseMotion m = BaseMotion::of(tick, true);
+    const BaseMotion& m = tick.motion;
     for (int i = 0; i < 4; ++i) stance[i].push_back(r.contacts[i] ? 3.0 - i : NAN);
     t.push_back(r.walkTime), vx.push_back(m.velocity.x()), vy.push_back(m.velocity.y()), wz.push_back(m.velocity.z());
     rvx.push_back(r.reference.vx), rvy.push_back(r.reference.vy), rwz.push_back(r.reference.wz);
@@ -376,7 +375,7 @@ WalkSummary runWalk(const WalkConfig& config, const std::string& outDir, const s
   detail::StopWhenDown down(progress, controller);
   detail::ProgressReporter reporter(progress, [](const Tick& tick) {
     const wbc::TickRecord& r = *tick.record;
-    const BaseMotion m = BaseMotion::of(tick, true);
+    const BaseMotion& m = tick.motion;
     char line[200];
     std::snprintf(line, sizeof line, "t = %5.2f s  vx = %+.3f (ref %+.3f) m/s  wz = %+.3f (ref %+.3f) rad/s  z = %.3f m  %s",
                   r.walkTime, m.velocity.x(), r.reference.vx, m.velocity.z(), r.reference.wz, m.position.z(),

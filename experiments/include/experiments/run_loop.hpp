@@ -23,6 +23,12 @@ struct TickTiming {
   double sensorAge = NAN;                   ///< age of the newest sensor data when the tick ended
 };
 
+/// The base in its heading frame: velocity (forward, lateral m/s, yaw rate rad/s), position in the
+/// odometry/world frame (m), roll-pitch-yaw (rad).
+struct BaseMotion {
+  robot::Vector3 velocity = robot::Vector3::Zero(), position = robot::Vector3::Zero(), rpy = robot::Vector3::Zero();
+};
+
 /// What an observer is handed of one tick.
 struct Tick {
   long index = 0;
@@ -30,6 +36,8 @@ struct Tick {
   const wbc::TickRecord* record = nullptr;  ///< the controller's account: mode, estimate, plan, command
   const sim::GroundTruth* truth = nullptr;  ///< the simulation's ground truth (nullptr on hardware)
   const TickTiming* timing = nullptr;       ///< wall-clock timing (nullptr in simulation)
+  BaseMotion estimated;                     ///< the base by the controller's estimate
+  BaseMotion motion;                        ///< the base by the ground truth in a simulation, else the estimate
 };
 
 /// Listens to the ticks of a run, in the loop's thread. onTick returns false to end the run after this
