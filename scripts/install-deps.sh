@@ -14,6 +14,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   valgrind   # the memcheck test of a short walk
+  g++-aarch64-linux-gnu   # the sparse LDLT cross-compiled for the Raspberry Pi 4 (a test)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python bindings and their tests
   chromium python3-pil   # the replay page tested for real (headless), its screenshots read
   # the notebooks (executed headless by the tests) and the Slurm path of the sweeps (tested on localhost)

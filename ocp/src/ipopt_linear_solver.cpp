@@ -2,12 +2,21 @@
 // pattern and asks for INFO(5) reals and INFO(6) integers (Ipopt allocates ma27_la_init_factor and
 // ma27_liw_init_factor times that); MA27BD factorises with the values in A(1:NZ) and the pivot
 // threshold CNTL(1), reporting INFO(15) negative eigenvalues, IFLAG 3 with INFO(2) the rank when
-// singular, −3 / −4 with INFO(2) the integers / reals needed when a delayed pivot outgrew the arrays;
-// MA27CD solves with what MA27BD left in A and IW. IW is re-allocated between analysis and
-// factorisation; IKEEP and NSTEPS persist. Here IKEEP(1:3) holds the serial number of the pattern (a
-// per-thread cache), IKEEP(4:5) that of the analysis the solve's factorisations keep while its pairing
-// holds (one Ipopt solve, so the result depends on that solve alone), A(NZ+1:) the factor and IW its
-// integer part, prefixed by NZ.
+// singular, −3 / −4 with INFO(2) the integers / reals needed when a delayed pivot outgrew the arrays
+// (Ipopt then grows both by ma27_meminc_factor and gives the values again); MA27CD solves with what
+// MA27BD left in A and IW. IW is re-allocated between analysis and factorisation; IKEEP and NSTEPS
+// persist. Here IKEEP(1:3) holds the serial number of the pattern (a per-thread cache), IKEEP(4:5) that
+// of the analysis the solve's factorisations keep while its pairing holds (one Ipopt solve, so the
+// result depends on that solve alone), A(NZ+1:) the factor and IW its integer part, prefixed by NZ.
+//
+// The flags, as MA27's: INFO(1) = −1 (N < 1, INFO(2) = N), −2 (NZ < 0, INFO(2) = NZ), +1 from MA27AD
+// (INFO(2) entries out of range: refused, where MA27 would ignore them; Ipopt stops on any nonzero flag
+// of the analysis), −3 / −4, +3. Ours: −7 a non-finite value (INFO(2) its 1-based entry; MA27 has no
+// such check), −8 a factorisation that cannot be stored (a front beyond 46 340 rows, memory). Ignored:
+// ICNTL (MA27's printing: we print nothing), IFLAG on entry to MA27AD (a pivot order of the caller's:
+// ours is always AMD with the pairing), CNTL(2) (fronts are always dense), CNTL(3) (MA27's absolute
+// zero-pivot bound: ours is relative, 1e-14 of the row's largest entry). CNTL(1) is clamped to
+// [1e-12, 0.5] (MA27 treats values above 0.5 as 0.5).
 #include <coin/IpoptConfig.h>
 #include <coin/HSLLoader.h>
 
@@ -28,16 +37,40 @@ KktMatrix*& captureTarget() {
   return target;
 }
 
+constexpr int kNonFinite = -7, kNotStored = -8;  // our flags (MA27's are −6 … +3)
+
+// MA27ID: MA27's defaults (ICNTL(1:2) its output streams, ICNTL(3) its print level; CNTL(1) u = 0.1,
+// CNTL(2) the density switch, CNTL(3) the zero-pivot bound). Ipopt silences the streams and sets
+// CNTL(1) to its ma27_pivtol before each factorisation.
 void ma27id(ipfint* icntl, double* cntl) {
   std::fill(icntl, icntl + 30, 0);
   std::fill(cntl, cntl + 5, 0.0);
-  cntl[0] = 1e-8;  // pivot threshold u (Ipopt sets its ma27_pivtol, 1e-8, raised up to 1e-4 if needed)
+  icntl[0] = icntl[1] = 6;
+  icntl[2] = 0;
+  cntl[0] = 0.1;
+  cntl[1] = 1.0;
+  cntl[2] = 0.0;
+}
+
+// INFO(1:2) for an order or entry count out of range (MA27's −1 / −2), else false.
+bool badSizes(const ipfint* n, const ipfint* nz, ipfint* info) {
+  if (*n < 1) return info[0] = -1, info[1] = *n, true;
+  if (*nz < 0) return info[0] = -2, info[1] = *nz, true;
+  return false;
 }
 
 void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint* /*iw*/, ipfint* /*liw*/, ipfint* ikeep,
             ipfint* /*iw1*/, ipfint* nsteps, ipfint* /*iflag*/, ipfint* /*icntl*/, double* /*cntl*/, ipfint* info,
             double* ops) {
   std::fill(info, info + 20, 0);
+  if (badSizes(n, nz, info)) return;
+  const long outside = std::count_if(irn, irn + *nz, [&](ipfint i) { return i < 1 || i > *n; }) +
+                       std::count_if(icn, icn + *nz, [&](ipfint j) { return j < 1 || j > *n; });
+  if (outside > 0) {  // Ipopt: "index of a matrix is out of range"
+    info[0] = 1;
+    info[1] = static_cast<int>(std::min<long>(outside, 0x7fffffff));
+    return;
+  }
   try {
     const auto p = ldlt::patternOf(*n, *nz, irn, icn, 1);
     ikeep[0] = kKeepMagic;
@@ -54,7 +87,7 @@ void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint*
     info[5] = static_cast<int>(std::min<long>(kPrefix + ints, 0x7fffffff));
     *ops = static_cast<double>(reals);
   } catch (...) {
-    info[0] = 1;  // Ipopt: "index of a matrix is out of range"
+    info[0] = kNotStored;
   }
 }
 
@@ -71,6 +104,7 @@ void ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double*
             ipfint* ikeep, ipfint* /*nsteps*/, ipfint* maxfrt, ipfint* /*iw1*/, ipfint* /*icntl*/, double* cntl,
             ipfint* info) {
   std::fill(info, info + 20, 0);
+  if (badSizes(n, nz, info)) return;
   try {
     const auto p = patternOf(ikeep, *n, *nz, irn, icn);
     const double u = std::clamp(cntl[0], 1e-12, 0.5);
@@ -91,7 +125,8 @@ void ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double*
                                            static_cast<long>(*liw) - kPrefix, keeps ? &last : nullptr);
     if (keeps) ikeep[3] = static_cast<int>(last & 0x7fffffff), ikeep[4] = static_cast<int>(last >> 31);
     if (r.nonFinite >= 0) {  // Ipopt: a fatal error of the linear solver, the solve ends
-      info[0] = -1;
+      info[0] = kNonFinite;
+      info[1] = static_cast<int>(std::min<long>(r.nonFinite + 1, 0x7fffffff));
       return;
     }
     if (!r.stored) {
@@ -109,7 +144,7 @@ void ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double*
       info[1] = *n - r.zero;
     }
   } catch (...) {
-    info[0] = -1;
+    info[0] = kNotStored;
   }
 }
 

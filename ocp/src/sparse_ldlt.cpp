@@ -4,7 +4,6 @@
 #include "ocp/sparse_ldlt.hpp"
 
 #include <amd.h>
-#include <emmintrin.h>
 
 #include <Eigen/Core>
 
@@ -547,22 +546,31 @@ void symmetricSwap(double* F, int f, int a, int b, int* index) {
   std::swap(index[a], index[b]);
 }
 
-// Two doubles in an SSE2 register (GCC's vector extension), loaded and stored unaligned.
+// Two doubles in a 128-bit register (GCC's vector extension: SSE2 on x86-64, NEON on aarch64), loaded
+// and stored unaligned. No intrinsics: the same source builds on both, and |v| and max are exact, so
+// the kernels round alike wherever the compiler does not fuse a multiply and an add (see docs/ipopt.md).
 typedef double V2 __attribute__((vector_size(16)));
+typedef std::uint64_t U2 __attribute__((vector_size(16)));
 V2 load(const double* p) {
   V2 v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
 void store(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
-// |v| and max(a, b) lane by lane (SSE2's andnpd and maxpd; for finite entries)
-V2 abs2(V2 v) { return _mm_andnot_pd(_mm_set1_pd(-0.0), v); }
-V2 max2(V2 a, V2 b) { return _mm_max_pd(a, b); }
+// |v| (the sign bits cleared) and max(a, b) lane by lane, for finite entries
+V2 abs2(V2 v) {
+  U2 bits;
+  std::memcpy(&bits, &v, sizeof v);
+  bits &= U2{0x7fffffffffffffffULL, 0x7fffffffffffffffULL};
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+V2 max2(V2 a, V2 b) { return a > b ? a : b; }
 
 // C −= A Bᵀ on C's lower triangle (and, within the 4×4 blocks on its diagonal, a few entries above it,
 // which no one reads): C m×m (leading dimension ldc), A and B m×k (A's leading dimension lda, B's m).
 // Tiles of 4 rows × 4 columns of C accumulate in registers over k, so each loaded pair of A's entries
-// serves four columns; the sums run over q in order, the same arithmetic on any x86-64 (SSE2).
+// serves four columns; the sums run over q in order, the same arithmetic on any machine.
 void lowerUpdate(double* C, int ldc, const double* A, int lda, const double* B, int ldb, int m, int k) {
   int c0 = 0;
   for (; c0 + 4 <= m; c0 += 4) {
@@ -1105,6 +1113,7 @@ void SparseLdlt::analyse(int n, const std::vector<int>& rows, const std::vector<
 }
 
 bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) {
+  constexpr int kPasses = 3;
   if (!pattern_) throw std::logic_error("sparse LDLT: factorize before analyse");
   if (static_cast<long>(values.size()) != pattern_->nz) {
     throw std::invalid_argument("sparse LDLT: " + std::to_string(values.size()) + " values for " +
@@ -1113,7 +1122,12 @@ bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) 
   if (!(threshold > 0.0 && threshold <= 0.5)) {
     throw std::invalid_argument("sparse LDLT: threshold " + std::to_string(threshold) + " outside (0, 0.5]");
   }
-  for (;;) {
+  // The storage only grows: a pass that does not fit grows each array to the larger of what it holds
+  // and what the pass asked for. One analysis and one set of values need a fixed size, so the third pass
+  // fits at the latest (the first may ask for the layout without delays, the second for the delays,
+  // which can need more integers and fewer reals). (Resizing to the last request alone could alternate
+  // between the two requests for ever.)
+  for (int pass = 0;; ++pass) {
     const ldlt::Result r = ldlt::factorize(pattern_, values.data(), threshold, reals_.data(),
                                            static_cast<long>(reals_.size()), ints_.data(), static_cast<long>(ints_.size()),
                                            &keptAnalysis_);
@@ -1124,7 +1138,8 @@ bool SparseLdlt::factorize(const std::vector<double>& values, double threshold) 
                                   std::to_string(values[r.nonFinite]));
     }
     if (!r.stored) {  // the first factorisation, or delayed pivots made the factor larger
-      reals_.resize(r.reals), ints_.resize(r.ints);
+      if (pass == kPasses - 1) throw std::logic_error("sparse LDLT: the factor's size did not settle in 3 passes");
+      reals_.resize(std::max<size_t>(reals_.size(), r.reals)), ints_.resize(std::max<size_t>(ints_.size(), r.ints));
       continue;
     }
     negative_ = r.negative, rank_ = pattern_->n - r.zero, delayed_ = r.delayed, fronts_ = r.fronts;

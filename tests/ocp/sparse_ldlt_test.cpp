@@ -5,38 +5,21 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
+#include "support/symmetric_matrices.hpp"
+
 namespace {
 
-struct Triplets {
-  int n = 0;
-  std::vector<int> rows, cols;
-  std::vector<double> values;
-  void add(int i, int j, double v) { rows.push_back(i), cols.push_back(j), values.push_back(v); }
-  Eigen::MatrixXd dense() const {
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
-    for (size_t t = 0; t < rows.size(); ++t) {
-      a(rows[t], cols[t]) += values[t];
-      if (rows[t] != cols[t]) a(cols[t], rows[t]) += values[t];
-    }
-    return a;
-  }
-};
-
-struct Inertia {
-  int positive = 0, negative = 0, zero = 0;
-};
-
-Inertia eigenInertia(const Eigen::MatrixXd& a, double relTol = 1e-10) {
-  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues();
-  const double tol = relTol * ev.cwiseAbs().maxCoeff();
-  Inertia in;
-  for (int i = 0; i < ev.size(); ++i) (ev[i] > tol ? in.positive : ev[i] < -tol ? in.negative : in.zero) += 1;
-  return in;
-}
+using solo::test::eigenInertia;
+using solo::test::Inertia;
+using solo::test::kkt;
+using solo::test::randomSymmetric;
+using solo::test::Triplets;
 
 // Factorises, compares the inertia with the eigenvalues' and the solution with a dense solve; returns
 // the delayed pivots. Eigenvalues below eigenTol of the largest count as zero.
@@ -61,47 +44,6 @@ int expectMatchesDense(const Triplets& t, const char* what, double threshold = 0
   EXPECT_LT((a * x - b).norm(), 1e-9 * (a.norm() * x.norm() + b.norm()));
   EXPECT_LT((x - xDense).norm(), 1e-8 * xDense.norm() * std::max(1.0, a.norm() * a.inverse().norm() * 1e-6));
   return ldlt.delayedPivots();
-}
-
-Triplets randomSymmetric(int n, double density, double zeroDiagonalShare, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0), coin(0.0, 1.0);
-  Triplets t;
-  t.n = n;
-  for (int i = 0; i < n; ++i) {
-    if (coin(rng) >= zeroDiagonalShare) t.add(i, i, uniform(rng));
-    for (int j = 0; j < i; ++j) {
-      if (coin(rng) < density) (coin(rng) < 0.5 ? t.add(i, j, uniform(rng)) : t.add(j, i, uniform(rng)));
-    }
-  }
-  return t;
-}
-
-// [H Jᵀ; J −δ I]: H positive semi-definite with zero rows (states without cost), J nc × nx.
-// The last `dependentRows` rows copy earlier ones, their first coefficient perturbed by `perturbation`.
-Triplets kkt(int nx, int nc, double delta, unsigned seed, int dependentRows = 0, double perturbation = 0.0) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0), coin(0.0, 1.0);
-  Triplets t;
-  t.n = nx + nc;
-  for (int i = 0; i < nx; ++i) {
-    if (i % 3 != 0) t.add(i, i, 1.0 + coin(rng));  // every third variable has no curvature
-    if (i > 0 && coin(rng) < 0.3) t.add(i, i - 1, 0.1 * uniform(rng));
-  }
-  std::vector<std::vector<std::pair<int, double>>> jac(nc);
-  for (int r = 0; r < nc; ++r) {
-    if (r >= nc - dependentRows) {  // a copy of row r − (nc − dependentRows): a rank-deficient Jacobian
-      jac[r] = jac[r - (nc - dependentRows)];
-      jac[r].front().second += perturbation;
-    } else {
-      for (int c = 0; c < nx; ++c) {
-        if (c == r % nx || coin(rng) < 0.08) jac[r].push_back({c, uniform(rng) + (c == r % nx ? 2.0 : 0.0)});
-      }
-    }
-    for (auto [c, v] : jac[r]) t.add(nx + r, c, v);
-    if (delta != 0.0) t.add(nx + r, nx + r, -delta);
-  }
-  return t;
 }
 
 }  // namespace
@@ -323,4 +265,156 @@ TEST(SparseLdlt, BadInputIsAnErrorNamingIt) {
     EXPECT_NE(std::string(e.what()).find("entry 1 at (1, 1) is nan"), std::string::npos) << e.what();
   }
   EXPECT_THROW(ldlt.factorize({std::numeric_limits<double>::infinity(), 1.0}), std::invalid_argument);
+}
+
+// Delayed pivots can make the factor need more integers and fewer reals than the analysis' layout
+// without delays (this matrix at u = 0.5: 60 reals instead of 62, 52 integers instead of 51). Storage
+// resized to the last request alone alternated between the two layouts for ever; it only grows now: the
+// first pass asks for the layout, the second for the delays, the third fits.
+TEST(SparseLdlt, DelaysThatShrinkTheFactorStillTerminate) {
+  const Triplets t = randomSymmetric(12, 2.5 / 12, 0.2, 15);
+  ocp::SparseLdlt ldlt;
+  ldlt.analyse(t.n, t.rows, t.cols);
+  const long before = ocp::SparseLdlt::factorisationsOnThisThread();
+  ASSERT_TRUE(ldlt.factorize(t.values, 0.5));
+  EXPECT_EQ(ocp::SparseLdlt::factorisationsOnThisThread() - before, 3);
+  EXPECT_EQ(ldlt.factorEntries(), 60);
+  EXPECT_GT(ldlt.delayedPivots(), 0);
+  EXPECT_EQ(ldlt.negativeEigenvalues(), eigenInertia(t.dense()).negative);
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(t.n, -1.0, 1.0);
+  Eigen::VectorXd y = t.dense() * x;
+  ldlt.solve(y.data());
+  EXPECT_LT((y - x).norm(), 1e-12 * x.norm());
+}
+
+namespace {
+
+// One matrix of the randomised suite: its family, the matrix, and the inertia it must report (that of
+// the unscaled matrix for the scaled family: Sylvester's law), unless its spectrum has eigenvalues
+// between 1e-10 and 1e-7 of the largest, where a zero and a tiny pivot are not told apart.
+struct SuiteCase {
+  int family;
+  Triplets t;
+  Inertia expected;
+  bool ambiguous;
+};
+
+constexpr const char* kFamilies[] = {"random sparse indefinite", "KKT, zero (2,2) block", "rank-deficient Jacobian",
+                                     "scaled 1e±6"};
+
+SuiteCase suiteCase(int family, unsigned seed) {
+  std::mt19937 rng(seed);
+  auto uniformInt = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto base = [&](int which) {
+    if (which == 0) {
+      const int n = uniformInt(5, 120);
+      return randomSymmetric(n, uniformInt(1, 6) / static_cast<double>(n), 0.9 * unit(rng), seed);
+    }
+    const int nx = uniformInt(6, 80), nc = uniformInt(1, nx);
+    return which == 1 ? kkt(nx, nc, 0.0, seed) : kkt(nx, std::max(nc, 4), 0.0, seed, uniformInt(1, 3));
+  };
+  SuiteCase c{family, family < 3 ? base(family) : base(uniformInt(0, 1)), {}, false};
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c.t.dense()).eigenvalues().cwiseAbs();
+  const double largest = ev.maxCoeff();
+  for (int i = 0; i < ev.size(); ++i) c.ambiguous = c.ambiguous || (ev[i] > 1e-10 * largest && ev[i] < 1e-7 * largest);
+  c.expected = eigenInertia(c.t.dense(), 1e-10);
+  if (family == 3) {
+    std::vector<double> s(c.t.n);
+    for (double& si : s) si = std::pow(10.0, -6.0 + 12.0 * unit(rng));
+    c.t = solo::test::scaled(c.t, s);
+  }
+  return c;
+}
+
+double infNorm(const Eigen::MatrixXd& a) { return a.cwiseAbs().rowwise().sum().maxCoeff(); }
+
+}  // namespace
+
+// Thousands of matrices the solver was not tuned on (four families, 300 seeds each, every one at u =
+// 1e-8, 0.01 and 0.5), against dense Eigen. A regular matrix: the inertia exactly, and the normwise
+// backward error η = ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞) of a solve with a random b, η ≤ 1e-13 at u ≥ 0.01;
+// at u = 1e-8 (Ipopt's ma27_pivtol: element growth unbounded, and Ipopt refines iteratively) η ≤ 1e-13
+// after one step of iterative refinement (1e-12 when singular). A singular matrix (the random family's are often
+// structurally singular, the rank-deficient family's always): a consistent b = A x₀ solved to the same
+// bounds (the zero pivots' components set to 0). Its rank is found when the cancellation leaves a pivot
+// below 1e-14 of its row's largest entry of A; rounding of grown entries can leave more, a tiny pivot
+// instead of a zero one, as MA27 (which declares only exact zeros) would: the rate is printed, and
+// docs/ipopt.md states it. Each factorisation takes at most 3 passes and less than a second (a hang
+// detector: they take ~50 µs here).
+TEST(SparseLdlt, ARandomisedSuiteMatchesDenseEigen) {
+  constexpr int kSeeds = 300;
+  const double thresholds[] = {1e-8, 0.01, 0.5};
+  struct Tally {
+    int factorisations = 0, ambiguous = 0, regular = 0, singular = 0, rankFound = 0, delayed = 0;
+    double worstEta = 0.0, worstRefined = 0.0, slowest = 0.0;
+  } tally[4][3];
+  std::mt19937 rhsRng(99);
+  std::normal_distribution<double> normal;
+  for (int family = 0; family < 4; ++family) {
+    for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+      const SuiteCase c = suiteCase(family, 7919 * seed + family);
+      const Eigen::MatrixXd a = c.t.dense();
+      const bool singular = c.expected.zero > 0;
+      Eigen::VectorXd b(c.t.n);
+      for (int i = 0; i < c.t.n; ++i) b[i] = normal(rhsRng);
+      if (singular) b = a * b;  // consistent
+      for (int k = 0; k < 3; ++k) {
+        Tally& tl = tally[family][k];
+        SCOPED_TRACE(std::string(kFamilies[family]) + ", seed " + std::to_string(seed) + ", u " + std::to_string(thresholds[k]));
+        ocp::SparseLdlt ldlt;
+        ldlt.analyse(c.t.n, c.t.rows, c.t.cols);
+        const long passes = ocp::SparseLdlt::factorisationsOnThisThread();
+        const auto start = std::chrono::steady_clock::now();
+        const bool regular = ldlt.factorize(c.t.values, thresholds[k]);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        ASSERT_LE(ocp::SparseLdlt::factorisationsOnThisThread() - passes, 3);
+        ASSERT_LT(seconds, 1.0);
+        tl.slowest = std::max(tl.slowest, seconds);
+        ++tl.factorisations;
+        tl.delayed += ldlt.delayedPivots() > 0;
+        if (c.ambiguous) {
+          ++tl.ambiguous;
+          continue;
+        }
+        if (singular) {
+          ++tl.singular;
+          tl.rankFound += !regular && ldlt.rank() == c.t.n - c.expected.zero && ldlt.negativeEigenvalues() == c.expected.negative;
+        } else {
+          ++tl.regular;
+          EXPECT_TRUE(regular);
+          EXPECT_EQ(ldlt.negativeEigenvalues(), c.expected.negative);
+        }
+        Eigen::VectorXd x = b;
+        ldlt.solve(x.data());
+        auto eta = [&](const Eigen::VectorXd& y) {
+          return (a * y - b).lpNorm<Eigen::Infinity>() / (infNorm(a) * y.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>());
+        };
+        const double e = eta(x);
+        Eigen::VectorXd correction = b - a * x;  // one step of iterative refinement
+        ldlt.solve(correction.data());
+        const double refined = eta(x + correction);
+        tl.worstEta = std::max(tl.worstEta, e);
+        tl.worstRefined = std::max(tl.worstRefined, refined);
+        if (thresholds[k] >= 0.01) {
+          EXPECT_LT(e, 1e-13);
+        } else {  // (on a singular matrix a rounding-sized pivot where a zero belongs slows the refinement)
+          EXPECT_LT(refined, singular ? 1e-12 : 1e-13) << "unrefined " << e;
+        }
+      }
+    }
+  }
+  int total = 0, ambiguous = 0;
+  std::printf("family                      u      : regular singular (rank found) ambiguous delayed  worst eta (refined)  slowest\n");
+  for (int family = 0; family < 4; ++family) {
+    for (int k = 0; k < 3; ++k) {
+      const Tally& tl = tally[family][k];
+      total += tl.factorisations, ambiguous += tl.ambiguous;
+      std::printf("%-26s  %-6g : %7d %8d (%10d) %9d %7d  %.1e (%.1e)  %4.0f us\n", kFamilies[family], thresholds[k],
+                  tl.regular, tl.singular, tl.rankFound, tl.ambiguous, tl.delayed, tl.worstEta, tl.worstRefined,
+                  1e6 * tl.slowest);
+    }
+  }
+  EXPECT_EQ(total, 4 * kSeeds * 3);
+  EXPECT_LT(ambiguous, total / 20);  // (the suite checks what it claims on nearly all of its matrices)
 }
