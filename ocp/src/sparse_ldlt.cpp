@@ -180,23 +180,12 @@ std::uint64_t pairingHash(const std::vector<int>& partner, int n) {
   return h;
 }
 
-// The analysis: AMD on the graph with each pair (i, partner[i]) one vertex, the pair's members
-// consecutive and in one front; elimination tree, postorder, column structures, supernodes.
-std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pat, const std::vector<int>& partner,
-                                        std::uint64_t pairing) {
-  const Pattern& P = *pat;
+// Ordering: AMD on the graph with each pair (i, partner[i]) one vertex, expanded with the pair's members
+// consecutive.
+std::vector<int> ordering(const Pattern& P, const std::vector<int>& partner) {
   const int n = P.n;
-  const long nz = P.nz;
   const std::vector<int>& ap = P.ap;
   const std::vector<int>& ai = P.ai;
-  static std::atomic<long> serials{0};
-  auto s = std::make_shared<Symbolic>();
-  s->pattern = pat;
-  s->pairing = pairing;
-  s->partner = partner;
-  s->serial = ++serials;
-
-  // Fill-reducing order (AMD) of the compressed graph, expanded; then the elimination tree (Liu).
   std::vector<int> order(n);
   {
     std::vector<int> vertexOf(n), first(n, -1), second(n, -1);  // compressed vertex → its members
@@ -230,6 +219,21 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
       if (second[v] >= 0) order[k++] = second[v];
     }
   }
+  return order;
+}
+
+// The elimination order in postorder: var[k] the variable eliminated k-th, colPos its inverse, par the
+// elimination tree over those positions (−1 at a root).
+struct Tree {
+  std::vector<int> var, colPos, par;
+};
+
+// Tree: the elimination tree of the order (Liu's algorithm), then its postorder, a pair's first member
+// kept just before its partner (its parent).
+Tree tree(const Pattern& P, const std::vector<int>& partner, const std::vector<int>& order) {
+  const int n = P.n;
+  const std::vector<int>& ap = P.ap;
+  const std::vector<int>& ai = P.ai;
   std::vector<int> pos(n);
   for (int k = 0; k < n; ++k) pos[order[k]] = k;
   std::vector<int> parent(n, -1), ancestor(n, -1);
@@ -279,15 +283,37 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   }
   std::vector<int> rank(n);  // AMD position → postorder position
   for (int k = 0; k < n; ++k) rank[post[k]] = k;
-  std::vector<int> var(n), colPos(n), par(n);
+  Tree t{std::vector<int>(n), std::vector<int>(n), std::vector<int>(n)};
+  std::vector<int>& var = t.var;
+  std::vector<int>& colPos = t.colPos;
+  std::vector<int>& par = t.par;
   for (int k = 0; k < n; ++k) var[k] = order[post[k]];
   for (int k = 0; k < n; ++k) colPos[var[k]] = k;
   for (int k = 0; k < n; ++k) par[k] = parent[post[k]] == -1 ? -1 : rank[parent[post[k]]];
+  return t;
+}
 
+// Per postorder column the size of its structure below the diagonal (count), the sorted structures of
+// the fundamental supernodes' last columns (saved, from savedStart), the fundamental supernodes.
+struct Supernodes {
+  std::vector<int> count, savedStart, saved, snodeOf, snodeFirst, snodeLast;
+};
+
+// Supernodes: the column structures and the fundamental supernodes of the tree.
+Supernodes supernodes(const Pattern& P, const std::vector<int>& partner, const Tree& t) {
+  const int n = P.n;
+  const std::vector<int>& ap = P.ap;
+  const std::vector<int>& ai = P.ai;
+  const std::vector<int>& var = t.var;
+  const std::vector<int>& colPos = t.colPos;
+  const std::vector<int>& par = t.par;
+  Supernodes sn;
   // Column structures below the diagonal (postorder positions): A's column merged with the children's.
   // In postorder a column's children are the last structures on a stack; each is merged into its parent
   // and dropped, except (sorted) those of the last columns of fundamental supernodes, the nodes' rows.
-  std::vector<int> count(n), childCount(n, 0);
+  std::vector<int>& count = sn.count;
+  count.assign(n, 0);
+  std::vector<int> childCount(n, 0);
   for (int k = 0; k < n; ++k) {
     if (par[k] != -1) ++childCount[par[k]];
   }
@@ -297,7 +323,9 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
     return next == k + 1 && par[k] == next &&
            (partner[var[k]] == var[next] || (childCount[next] == 1 && count[k] == count[next] + 1));
   };
-  std::vector<int> savedStart(n, -1), saved;  // per supernode's last column: its structure, sorted
+  std::vector<int>& savedStart = sn.savedStart;  // per supernode's last column: its structure, sorted
+  std::vector<int>& saved = sn.saved;
+  savedStart.assign(n, -1);
   {
     // the stack: per open column (its parent not yet reached) its index, then its structure, which
     // begins at stackStart[c] for the c-th of them
@@ -344,8 +372,10 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
     }
   }
 
-  std::vector<int> snodeOf(n);
-  std::vector<int> snodeFirst, snodeLast;
+  std::vector<int>& snodeOf = sn.snodeOf;
+  std::vector<int>& snodeFirst = sn.snodeFirst;
+  std::vector<int>& snodeLast = sn.snodeLast;
+  snodeOf.assign(n, 0);
   for (int k = 0; k < n; ++k) {
     if (k > 0 && continues(k - 1, k)) {
       snodeOf[k] = snodeOf[k - 1];
@@ -356,6 +386,19 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
       snodeLast.push_back(k);
     }
   }
+  return sn;
+}
+
+// Amalgamation: the supernodes merged into the nodes (fronts) of s, their tree, columns and rows;
+// returns per postorder column its node.
+std::vector<int> amalgamate(Symbolic* s, const Tree& t, const Supernodes& sn) {
+  const int n = static_cast<int>(t.var.size());
+  const std::vector<int>& var = t.var;
+  const std::vector<int>& par = t.par;
+  const std::vector<int>& count = sn.count;
+  const std::vector<int>& snodeOf = sn.snodeOf;
+  const std::vector<int>& snodeFirst = sn.snodeFirst;
+  const std::vector<int>& snodeLast = sn.snodeLast;
   const int ns = static_cast<int>(snodeFirst.size());
   // Relaxed amalgamation (after CHOLMOD's rule): a child merges into its parent when the merged front
   // stays small or adds few explicit zeros. The thresholds: fastest on the footstep MPC's KKT system,
@@ -423,9 +466,18 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
   for (int v = 0; v < nodes; ++v) s->rowStart[v + 1] = s->rowStart[v] + count[nodeLast[v]];
   s->rows.resize(s->rowStart[nodes]);
   for (int v = 0; v < nodes; ++v) {
-    const int* st = &saved[savedStart[nodeLast[v]]];
+    const int* st = &sn.saved[sn.savedStart[nodeLast[v]]];
     for (int q = 0; q < count[nodeLast[v]]; ++q) s->rows[s->rowStart[v] + q] = var[st[q]];
   }
+  return colNode;
+}
+
+// Assembly map: A's entries by node, where each lands in its node's front and where each node's rows land
+// in its parent's (the layout without delays), and the factor's size without delays.
+void assemblyMap(Symbolic* s, const std::vector<int>& colPos, const std::vector<int>& colNode) {
+  const Pattern& P = *s->pattern;
+  const int n = P.n, nodes = s->nodes;
+  const long nz = P.nz;
   // Entries by node: the node of the earlier of their two columns.
   s->entryStart.assign(nodes + 1, 0);
   std::vector<int> entryNode(nz);
@@ -477,6 +529,20 @@ std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pa
     s->ints += kNodeHeader + f + k;
     s->maxFront = std::max(s->maxFront, static_cast<int>(f));
   }
+}
+
+// The analysis of a pattern with a pairing: ordering, tree, supernodes, amalgamation, assembly map.
+std::shared_ptr<const Symbolic> analyse(const std::shared_ptr<const Pattern>& pat, const std::vector<int>& partner,
+                                        std::uint64_t pairing) {
+  static std::atomic<long> serials{0};
+  auto s = std::make_shared<Symbolic>();
+  s->pattern = pat;
+  s->pairing = pairing;
+  s->partner = partner;
+  s->serial = ++serials;
+  const Tree t = tree(*pat, partner, ordering(*pat, partner));
+  const std::vector<int> colNode = amalgamate(s.get(), t, supernodes(*pat, partner, t));
+  assemblyMap(s.get(), t.colPos, colNode);
   return s;
 }
 
@@ -626,11 +692,12 @@ struct FrontResult {
   int eliminated = 0, negative = 0, zero = 0;
 };
 
-// Partial factorisation of a front: eliminates pivots among the fully summed [0, nfs) (all of them at
-// a root), leaving the Schur complement in F[k:, k:]. Column p of F becomes L's (D on the diagonal; a
-// 2×2 block's off-diagonal at (p + 1, p)). pivot[p]: 1 a 1×1, 2 / 3 the two of a 2×2, 0 a zero pivot.
-FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* index, int* pivot, const double* scale,
-                        double* work) {
+// Pivot: the partial factorisation of a front, eliminating pivots among the fully summed [0, nfs) (all
+// of them at a root); the rows past nfs are scaled to L's, the block they span is left to
+// updateContribution. Column p of F becomes L's (D on the diagonal; a 2×2 block's off-diagonal at
+// (p + 1, p)). pivot[p]: 1 a 1×1, 2 / 3 the two of a 2×2, 0 a zero pivot.
+FrontResult pivotFront(double* F, int f, int nfs, bool root, double u, int* index, int* pivot, const double* scale,
+                       double* work) {
   auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
   FrontResult res;
   int p = 0;
@@ -783,8 +850,14 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
     p += 1;
   }
   res.eliminated = p;
-  // The contribution block: F[nfs:, nfs:] −= L₂₁ D L₂₁ᵀ, L₂₁ = L[nfs:, :k], as one tiled product.
-  const int m = f - nfs, k = p;
+  return res;
+}
+
+// Update: the contribution block F[nfs:, nfs:] −= L₂₁ D L₂₁ᵀ of the k pivots eliminated,
+// L₂₁ = L[nfs:, :k], as one tiled product (work: room for L₂₁ D).
+void updateContribution(double* F, int f, int nfs, int k, const int* pivot, double* work) {
+  auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
+  const int m = f - nfs;
   if (m > 0 && k > 0) {
     using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
     const Block l21(F + nfs, m, k, Eigen::OuterStride<>(f));
@@ -802,7 +875,114 @@ FrontResult factorFront(double* F, int f, int nfs, bool root, double u, int* ind
     }
     lowerUpdate(F + static_cast<long>(nfs) * f + nfs, f, F + nfs, f, work, m, m, k);
   }
-  return res;
+}
+
+// Assemble: the front of node v, f × f (lower triangle, column-major) in F, its variables in w.index
+// (the node's columns, the columns its children delayed, its rows): A's entries and the children's
+// contribution blocks (extend-add), at the analysis' precomputed positions while no pivot is delayed
+// (ndel = 0), else through a map of the variables.
+void assembleFront(const Symbolic& s, int v, const double* values, Workspace& w, size_t firstChild, int ndel, double* F,
+                   int f) {
+  const Pattern& P = *s.pattern;
+  for (int c = 0; c < f; ++c) std::fill(F + static_cast<long>(c) * f + c, F + static_cast<long>(c + 1) * f, 0.0);
+  int* index = w.index.data();
+  int l = 0;
+  for (int q = s.colStart[v]; q < s.colStart[v + 1]; ++q) index[l++] = s.cols[q];
+  for (size_t c = firstChild; c < w.stack.size(); ++c) {
+    for (int q = 0; q < w.stack[c].delayed; ++q) index[l++] = w.stackIndices[w.stack[c].indices + q];
+  }
+  for (int q = s.rowStart[v]; q < s.rowStart[v + 1]; ++q) index[l++] = s.rows[q];
+  auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
+  if (ndel == 0) {  // the analysis' layout: its precomputed positions
+    for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) F[s.entryOffset[e]] += values[s.entry[e]];
+    for (size_t c = firstChild; c < w.stack.size(); ++c) {
+      const Workspace::Block& blk = w.stack[c];
+      const int m = blk.m;
+      const double* cv = &w.stackValues[blk.values];
+      const int* rel = &s.relative[s.rowStart[blk.node]];
+      for (int a = 0; a < m; ++a) {
+        const double* src = cv + static_cast<long>(a) * m;
+        double* dst = F + static_cast<long>(rel[a]) * f;
+        for (int b = a; b < m; ++b) dst[rel[b]] += src[b];
+      }
+    }
+  } else {  // delayed columns shift the layout: positions through the map
+    for (int q = 0; q < f; ++q) w.map[index[q]] = q;
+    for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) {
+      const long t = s.entry[e];
+      const int a = w.map[P.entryRow[t]], b = w.map[P.entryCol[t]];
+      at(std::max(a, b), std::min(a, b)) += values[t];
+    }
+    for (size_t c = firstChild; c < w.stack.size(); ++c) {  // extend-add of the children's Schur complements
+      const Workspace::Block& blk = w.stack[c];
+      const int* ci = &w.stackIndices[blk.indices];
+      const double* cv = &w.stackValues[blk.values];
+      int* loc = w.location.data();
+      bool increasing = true;
+      for (int a = 0; a < blk.m; ++a) {
+        loc[a] = w.map[ci[a]];
+        increasing = increasing && (a == 0 || loc[a] > loc[a - 1]);
+      }
+      for (int a = 0; a < blk.m; ++a) {
+        const double* src = cv + static_cast<long>(a) * blk.m;
+        if (increasing) {  // (no delayed pivots in between: the child's order is the parent's)
+          double* dst = F + static_cast<long>(loc[a]) * f;
+          for (int b = a; b < blk.m; ++b) dst[loc[b]] += src[b];
+        } else {
+          for (int b = a; b < blk.m; ++b) at(std::max(loc[a], loc[b]), std::min(loc[a], loc[b])) += src[b];
+        }
+      }
+    }
+    for (int q = 0; q < f; ++q) w.map[index[q]] = -1;
+  }
+}
+
+// Pairing: the analysis these values are factorised with. A weak diagonal (|a_ii| < u max_j |a_ij|: no
+// 1×1 pivot) must be paired with a neighbour (a 2×2 pivot at hand in one front): the sequence's
+// previous analysis (*last) while its pairs hold, else that of a fresh pairing. Needs w.diagonal and
+// w.offDiagonalMax of these values.
+std::shared_ptr<const Symbolic> pairedAnalysis(const std::shared_ptr<const Pattern>& pattern, const double* values, double u,
+                                               Workspace& w, const long* last) {
+  auto weak = [&](int i) { return std::abs(w.diagonal[i]) < u * w.offDiagonalMax[i]; };
+  const Pattern& P = *pattern;
+  const int n = P.n;
+  std::shared_ptr<const Symbolic> symbolic;
+  if (last && *last != 0) {  // the sequence's previous analysis, while its pairing holds
+    symbolic = analyses.find([&](const Symbolic& s) { return s.serial == *last && s.pattern == pattern; });
+    auto strong = [&](int i, int q) { return std::abs(values[P.aiEntry[q]]) >= kPairKept * w.offDiagonalMax[i]; };
+    for (int i = 0; symbolic && i < n; ++i) {
+      if (!weak(i)) continue;
+      const Symbolic& kept = *symbolic;
+      const int j = kept.partner[i];
+      bool holds = false;
+      if (j >= 0) {  // its pair, while the pair's entry stays strong
+        const int* at = std::lower_bound(&P.ai[P.ap[i]], &P.ai[P.ap[i + 1]], j);
+        holds = at != &P.ai[P.ap[i + 1]] && *at == j && strong(i, static_cast<int>(at - &P.ai[0]));
+      } else if (P.ap[i + 1] - P.ap[i] == 1) {  // (a weak row's only entry is its largest: strong)
+        // a slack's row newly weak (its only neighbour: its multiplier, a 2×2 pivot [ε a; a d] with
+        // det ≈ −a²): a front's 2×2 search pairs them where that neighbour is fully summed, in the
+        // row's own front or, the row delayed, in its parent's
+        const int v = kept.nodeOf[i], multiplier = kept.nodeOf[P.ai[P.ap[i]]];
+        holds = multiplier == v || multiplier == kept.parent[v];
+      }
+      if (!holds) symbolic = nullptr;
+    }
+  }
+  if (!symbolic) {  // each weak diagonal with its largest free neighbour, the rows with fewest neighbours
+                    // first (a slack has one: its multiplier)
+    for (int i : P.byDegree) {
+      if (!weak(i) || w.partner[i] >= 0) continue;
+      int j = -1;
+      double best = -1.0;
+      for (int q = P.ap[i]; q < P.ap[i + 1]; ++q) {
+        const double v = std::abs(values[P.aiEntry[q]]);
+        if (w.partner[P.ai[q]] < 0 && v > best) best = v, j = P.ai[q];
+      }
+      if (j >= 0) w.partner[i] = j, w.partner[j] = i;
+    }
+    symbolic = analysisFor(pattern, w.partner);
+  }
+  return symbolic;
 }
 
 void putLong(int* where, long v) {
@@ -849,44 +1029,7 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
     w.offDiagonalMax[i] = std::max(w.offDiagonalMax[i], v), w.offDiagonalMax[j] = std::max(w.offDiagonalMax[j], v);
   }
   for (int i = 0; i < n; ++i) w.scale[i] = std::max(w.scale[i], w.offDiagonalMax[i]);
-  // A weak diagonal (|a_ii| < u max_j |a_ij|: no 1×1 pivot) is paired with its largest free neighbour,
-  // the rows with fewest neighbours first (a slack has one: its multiplier).
-  auto weak = [&](int i) { return std::abs(w.diagonal[i]) < u * w.offDiagonalMax[i]; };
-  std::shared_ptr<const Symbolic> symbolic;
-  if (last && *last != 0) {  // the sequence's previous analysis, while its pairing holds
-    symbolic = analyses.find([&](const Symbolic& s) { return s.serial == *last && s.pattern == pattern; });
-    auto strong = [&](int i, int q) { return std::abs(values[P.aiEntry[q]]) >= kPairKept * w.offDiagonalMax[i]; };
-    for (int i = 0; symbolic && i < n; ++i) {
-      if (!weak(i)) continue;
-      const Symbolic& kept = *symbolic;
-      const int j = kept.partner[i];
-      bool holds = false;
-      if (j >= 0) {  // its pair, while the pair's entry stays strong
-        const int* at = std::lower_bound(&P.ai[P.ap[i]], &P.ai[P.ap[i + 1]], j);
-        holds = at != &P.ai[P.ap[i + 1]] && *at == j && strong(i, static_cast<int>(at - &P.ai[0]));
-      } else if (P.ap[i + 1] - P.ap[i] == 1) {  // (a weak row's only entry is its largest: strong)
-        // a slack's row newly weak (its only neighbour: its multiplier, a 2×2 pivot [ε a; a d] with
-        // det ≈ −a²): a front's 2×2 search pairs them where that neighbour is fully summed, in the
-        // row's own front or, the row delayed, in its parent's
-        const int v = kept.nodeOf[i], multiplier = kept.nodeOf[P.ai[P.ap[i]]];
-        holds = multiplier == v || multiplier == kept.parent[v];
-      }
-      if (!holds) symbolic = nullptr;
-    }
-  }
-  if (!symbolic) {
-    for (int i : P.byDegree) {
-      if (!weak(i) || w.partner[i] >= 0) continue;
-      int j = -1;
-      double best = -1.0;
-      for (int q = P.ap[i]; q < P.ap[i + 1]; ++q) {
-        const double v = std::abs(values[P.aiEntry[q]]);
-        if (w.partner[P.ai[q]] < 0 && v > best) best = v, j = P.ai[q];
-      }
-      if (j >= 0) w.partner[i] = j, w.partner[j] = i;
-    }
-    symbolic = analysisFor(pattern, w.partner);
-  }
+  const std::shared_ptr<const Symbolic> symbolic = pairedAnalysis(pattern, values, u, w, last);
   if (last) *last = symbolic->serial;
   const Symbolic& s = *symbolic;
   res.fronts = s.nodes;
@@ -901,6 +1044,8 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   res.reals = 0;
   res.ints = intPos;
   bool fits = lints >= intPos;
+  // Per node, children before parents: assemble, pivot, update; store L's columns; push the contribution
+  // block (the delayed columns first) for the parent.
   for (int v = 0; v < s.nodes; ++v) {
     const int nc = s.colStart[v + 1] - s.colStart[v], nr = s.rowStart[v + 1] - s.rowStart[v];
     const int nchild = s.children[v];
@@ -915,57 +1060,8 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
     // the front in place, where its columns of L are stored, when the factor has room for all of it
     const bool inPlace = fits && realPos + static_cast<long>(f) * f <= lreals;
     double* F = inPlace ? factor + realPos : w.front.data();
-    for (int c = 0; c < f; ++c) std::fill(F + static_cast<long>(c) * f + c, F + static_cast<long>(c + 1) * f, 0.0);
+    assembleFront(s, v, values, w, firstChild, ndel, F, f);
     int* index = w.index.data();
-    int l = 0;
-    for (int q = s.colStart[v]; q < s.colStart[v + 1]; ++q) index[l++] = s.cols[q];
-    for (size_t c = firstChild; c < w.stack.size(); ++c) {
-      for (int q = 0; q < w.stack[c].delayed; ++q) index[l++] = w.stackIndices[w.stack[c].indices + q];
-    }
-    for (int q = s.rowStart[v]; q < s.rowStart[v + 1]; ++q) index[l++] = s.rows[q];
-    auto at = [&](int i, int j) -> double& { return F[static_cast<long>(j) * f + i]; };
-    if (ndel == 0) {  // the analysis' layout: its precomputed positions
-      for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) F[s.entryOffset[e]] += values[s.entry[e]];
-      for (size_t c = firstChild; c < w.stack.size(); ++c) {
-        const Workspace::Block& blk = w.stack[c];
-        const int m = blk.m;
-        const double* cv = &w.stackValues[blk.values];
-        const int* rel = &s.relative[s.rowStart[blk.node]];
-        for (int a = 0; a < m; ++a) {
-          const double* src = cv + static_cast<long>(a) * m;
-          double* dst = F + static_cast<long>(rel[a]) * f;
-          for (int b = a; b < m; ++b) dst[rel[b]] += src[b];
-        }
-      }
-    } else {  // delayed columns shift the layout: positions through the map
-      for (int q = 0; q < f; ++q) w.map[index[q]] = q;
-      for (int e = s.entryStart[v]; e < s.entryStart[v + 1]; ++e) {
-        const long t = s.entry[e];
-        const int a = w.map[P.entryRow[t]], b = w.map[P.entryCol[t]];
-        at(std::max(a, b), std::min(a, b)) += values[t];
-      }
-      for (size_t c = firstChild; c < w.stack.size(); ++c) {  // extend-add of the children's Schur complements
-        const Workspace::Block& blk = w.stack[c];
-        const int* ci = &w.stackIndices[blk.indices];
-        const double* cv = &w.stackValues[blk.values];
-        int* loc = w.location.data();
-        bool increasing = true;
-        for (int a = 0; a < blk.m; ++a) {
-          loc[a] = w.map[ci[a]];
-          increasing = increasing && (a == 0 || loc[a] > loc[a - 1]);
-        }
-        for (int a = 0; a < blk.m; ++a) {
-          const double* src = cv + static_cast<long>(a) * blk.m;
-          if (increasing) {  // (no delayed pivots in between: the child's order is the parent's)
-            double* dst = F + static_cast<long>(loc[a]) * f;
-            for (int b = a; b < blk.m; ++b) dst[loc[b]] += src[b];
-          } else {
-            for (int b = a; b < blk.m; ++b) at(std::max(loc[a], loc[b]), std::min(loc[a], loc[b])) += src[b];
-          }
-        }
-      }
-      for (int q = 0; q < f; ++q) w.map[index[q]] = -1;
-    }
     if (nchild > 0) {
       stackValues = w.stack[firstChild].values;
       stackIndices = w.stack[firstChild].indices;
@@ -973,8 +1069,9 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
     }
     const bool root = s.parent[v] == -1;
     ensure(w.product, static_cast<size_t>(f) * f);
-    const FrontResult fr = factorFront(F, f, nfs, root, u, index, w.pivot.data(), w.scale.data(), w.product.data());
+    const FrontResult fr = pivotFront(F, f, nfs, root, u, index, w.pivot.data(), w.scale.data(), w.product.data());
     const int k = fr.eliminated;
+    updateContribution(F, f, nfs, k, w.pivot.data(), w.product.data());
     res.negative += fr.negative;
     res.zero += fr.zero;
     res.delayed += nfs - k;
@@ -1000,7 +1097,7 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
       ensure(w.stackIndices, static_cast<size_t>(stackIndices + m));
       double* dst = &w.stackValues[stackValues];
       for (int b = 0; b < m; ++b) {
-        std::memcpy(dst + static_cast<long>(b) * m + b, &at(k + b, k + b), sizeof(double) * (m - b));
+        std::memcpy(dst + static_cast<long>(b) * m + b, F + static_cast<long>(k + b) * f + k + b, sizeof(double) * (m - b));
       }
       std::memcpy(&w.stackIndices[stackIndices], index + k, sizeof(int) * m);
       w.stack.push_back({stackValues, stackIndices, m, nfs - k, v});
