@@ -18,6 +18,12 @@ option(SOLO_BUILD_PYTHON "Build the Python bindings (pybind11)" ON)
 # The libraries are static and linked into the Python module too: position-independent code.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
+# No fused multiply-add in our code: a multiply and an add round apart on every machine. aarch64's
+# compilers fuse them by default (the Raspberry Pi 4 of the paper); x86-64 without -mfma has no FMA, so
+# this changes nothing here. (An Eigen template instantiated in several of our files is one symbol at
+# link time: the flag holds for all of them, or the linker's choice decides.)
+add_compile_options(-ffp-contract=off)
+
 # AddressSanitizer + UndefinedBehaviorSanitizer for every target of ours (scripts/test-sanitizers.sh):
 # any UB report is fatal.
 option(SOLO_SANITIZE "Build with -fsanitize=address,undefined" OFF)

@@ -7,10 +7,6 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_path(AMD_INCLUDE_DIR amd.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 
-# The LDLT's kernels unfused: a multiply and an add round apart on every machine (aarch64's compilers
-# would fuse them into FMAs by default; x86-64 without -mfma has none), so its factors are the same bits
-# on the robot's computer as here.
-set_source_files_properties(src/sparse_ldlt.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 solo_add_layer(ocp NOMALLOC
   SOURCES src/gait.cpp src/reference.cpp src/formulation.cpp src/ddp.cpp src/shooting.cpp src/mpc.cpp
           src/centroidal_nlp.cpp src/ipopt_mpc.cpp src/offline.cpp src/sparse_ldlt.cpp src/ipopt_linear_solver.cpp

@@ -72,8 +72,7 @@ solo_add_test(ocp ocp/no_malloc_test.cpp ocp_nomalloc)
 # The sparse LDLT for the Raspberry Pi 4: cross-compiled for aarch64, no fused multiply-add in it
 # (skipped without Debian's g++-aarch64-linux-gnu)
 add_test(NAME ocp.SparseLdltBuildsForAarch64
-         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test-aarch64-ldlt.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-scratch/aarch64
-                 "$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>" ${AMD_INCLUDE_DIR})
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test-aarch64-ldlt.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/aarch64)
 solo_test_properties(ocp.SparseLdltBuildsForAarch64 unit SKIP_RETURN_CODE 77)
 solo_add_layer_tests(wbc solo::wbc)
 solo_add_layer_tests(experiments solo::experiments)

@@ -12,7 +12,8 @@
 // The flags, as MA27's: INFO(1) = −1 (N < 1, INFO(2) = N), −2 (NZ < 0, INFO(2) = NZ), +1 from MA27AD
 // (INFO(2) entries out of range: refused, where MA27 would ignore them; Ipopt stops on any nonzero flag
 // of the analysis), −3 / −4, +3. Ours: −7 a non-finite value (INFO(2) its 1-based entry; MA27 has no
-// such check), −8 a factorisation that cannot be stored (a front beyond 46 340 rows, memory). Ignored:
+// such check), −8 a factorisation that cannot be stored (a front beyond 46 340 rows, memory, a need
+// beyond 2³¹/16 that Ipopt's growth would overflow). Ignored:
 // ICNTL (MA27's printing: we print nothing), IFLAG on entry to MA27AD (a pivot order of the caller's:
 // ours is always AMD with the pairing), CNTL(2) (fronts are always dense), CNTL(3) (MA27's absolute
 // zero-pivot bound: ours is relative, 1e-14 of the row's largest entry). CNTL(1) is clamped to
@@ -39,8 +40,8 @@ KktMatrix*& captureTarget() {
 
 constexpr int kNonFinite = -7, kNotStored = -8;  // our flags (MA27's are −6 … +3)
 
-// MA27ID: MA27's defaults (ICNTL(1:2) its output streams, ICNTL(3) its print level; CNTL(1) u = 0.1,
-// CNTL(2) the density switch, CNTL(3) the zero-pivot bound). Ipopt silences the streams and sets
+// MA27ID: MA27's defaults of ICNTL(1:3) (its output streams, its print level) and CNTL(1:3) (u = 0.1,
+// the density switch, the zero-pivot bound); the rest 0 (ignored). Ipopt silences the streams and sets
 // CNTL(1) to its ma27_pivtol before each factorisation.
 void ma27id(ipfint* icntl, double* cntl) {
   std::fill(icntl, icntl + 30, 0);
@@ -64,8 +65,8 @@ void ma27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, ipfint*
             double* ops) {
   std::fill(info, info + 20, 0);
   if (badSizes(n, nz, info)) return;
-  const long outside = std::count_if(irn, irn + *nz, [&](ipfint i) { return i < 1 || i > *n; }) +
-                       std::count_if(icn, icn + *nz, [&](ipfint j) { return j < 1 || j > *n; });
+  long outside = 0;  // entries with an index out of range
+  for (long t = 0; t < *nz; ++t) outside += irn[t] < 1 || irn[t] > *n || icn[t] < 1 || icn[t] > *n;
   if (outside > 0) {  // Ipopt: "index of a matrix is out of range"
     info[0] = 1;
     info[1] = static_cast<int>(std::min<long>(outside, 0x7fffffff));
@@ -131,8 +132,10 @@ void ma27bd(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* icn, double*
     }
     if (!r.stored) {
       const bool ints = kPrefix + r.ints > *liw;
-      info[0] = ints ? -3 : -4;
-      info[1] = static_cast<int>(std::min<long>(ints ? kPrefix + r.ints : *nz + r.reals, 0x7fffffff));
+      const long need = ints ? kPrefix + r.ints : *nz + r.reals;
+      // (a need beyond an int: Ipopt's meminc_factor × INFO(2) would overflow)
+      info[0] = need > 0x7fffffff / 16 ? kNotStored : ints ? -3 : -4;
+      info[1] = static_cast<int>(std::min<long>(need, 0x7fffffff));
       return;
     }
     *maxfrt = std::max(r.maxFront, 1);

@@ -1000,6 +1000,7 @@ Result factorize(const std::shared_ptr<const Pattern>& pattern, const double* va
   const Pattern& P = *pattern;
   const int n = P.n;
   Result res;
+  if (lints > 0) ifactor[0] = 0;  // no factor until this one is stored whole (a solve refuses until then)
   ensure(w.map, n);
   ensure(w.scale, n);
   ensure(w.partner, n);
@@ -1251,7 +1252,9 @@ void SparseLdlt::forgetAnalysesOnThisThread() { ldlt::patterns.clear(), ldlt::an
 long SparseLdlt::factorisationsOnThisThread() { return ldlt::factorisationCount; }
 
 void SparseLdlt::solve(double* rhs) const {
-  if (!ldlt::solve(reals_.data(), ints_.data(), rhs, work_.data())) throw std::logic_error("sparse LDLT: solve before factorize");
+  if (ints_.empty() || !ldlt::solve(reals_.data(), ints_.data(), rhs, work_.data())) {
+    throw std::logic_error("sparse LDLT: solve without a factor (none yet, or the last factorisation failed)");
+  }
 }
 
 }  // namespace ocp

@@ -55,6 +55,7 @@ struct IpoptsMa27 {
   // it ends with, and in `calls` how many calls that took.
   int factorize(const std::vector<double>& values, int* calls) {
     *calls = 0;
+    flags.clear();
     for (;;) {
       std::copy(values.begin(), values.end(), a.begin());
       cntl[0] = pivtol;
@@ -62,6 +63,7 @@ struct IpoptsMa27 {
       ma27bd_(&n, &nz, irn.data(), jcn.data(), a.data(), &la, iw.data(), &liw, ikeep.data(), &nsteps, &maxfrt, iw1.data(), icntl,
               cntl, info);
       ++*calls;
+      flags.push_back(info[0]);
       if (info[0] != -3 && info[0] != -4) return info[0];
       EXPECT_GT(info[1], info[0] == -3 ? liw : la) << "asked for no more than it has";
       if (exact) {
@@ -90,6 +92,7 @@ struct IpoptsMa27 {
   bool exact;
   int n, nz;
   std::vector<int> irn, jcn, iw, ikeep;
+  std::vector<int> flags;  // INFO(1) of each MA27BD call of the last factorize
   std::vector<double> a;
   int icntl[30] = {}, info[20] = {};
   double cntl[5] = {};
@@ -134,9 +137,9 @@ TEST(IpoptLinearSolver, TheAnalysisFlagsBadSizesAndIndicesAsMa27Does) {
     EXPECT_EQ(negative.info[1], -1);
   }
   IpoptsMa27 m(t);
-  m.irn[3] = 0, m.jcn[5] = t.n + 1;
+  m.irn[3] = 0, m.jcn[5] = t.n + 1, m.irn[7] = -2, m.jcn[7] = t.n + 5;  // three entries, four indices
   EXPECT_EQ(m.analyse(), 1);  // (Ipopt: "the index of a matrix is out of range", a fatal error)
-  EXPECT_EQ(m.info[1], 2);
+  EXPECT_EQ(m.info[1], 3);
 }
 
 // The pivot threshold as Ipopt raises it (1e-8, 1e-6, 3.2e-5, 1e-4) on the same values: each
@@ -183,7 +186,7 @@ TEST(IpoptLinearSolver, MoreMemoryIsAskedForUntilItFits) {
   m.pivtol = 0.5;
   int calls = 0;
   EXPECT_EQ(m.factorize(t.values, &calls), 0);
-  EXPECT_EQ(calls, 4);
+  EXPECT_EQ(m.flags, (std::vector<int>{-3, -4, -3, 0}));
   EXPECT_EQ(m.info[14], eigenInertia(t.dense()).negative);
   const Eigen::VectorXd b = Eigen::VectorXd::Ones(t.n);
   EXPECT_LT(relativeResidual(t, m.solve(asVector(b)), b), 1e-13);

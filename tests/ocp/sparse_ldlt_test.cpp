@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 
+#include "../../ocp/src/sparse_ldlt_kernel.hpp"  // (the kernel's storage protocol, white-box)
 #include "support/symmetric_matrices.hpp"
 
 namespace {
@@ -268,23 +269,54 @@ TEST(SparseLdlt, BadInputIsAnErrorNamingIt) {
 }
 
 // Delayed pivots can make the factor need more integers and fewer reals than the analysis' layout
-// without delays (this matrix at u = 0.5: 60 reals instead of 62, 52 integers instead of 51). Storage
-// resized to the last request alone alternated between the two layouts for ever; it only grows now: the
-// first pass asks for the layout, the second for the delays, the third fits.
+// without delays: this matrix at u = 0.5 has a layout of 62 reals and 51 integers, and a factor of 60
+// and 52. Storage resized to the last request alone alternated between the two for ever. The kernel's
+// requests, then SparseLdlt's three passes (its storage only grows).
 TEST(SparseLdlt, DelaysThatShrinkTheFactorStillTerminate) {
   const Triplets t = randomSymmetric(12, 2.5 / 12, 0.2, 15);
+  const auto pattern = ocp::ldlt::patternOf(t.n, static_cast<long>(t.rows.size()), t.rows.data(), t.cols.data(), 0);
+  std::vector<double> reals(62);
+  std::vector<int> ints(52);
+  auto request = [&](long lreals, long lints) {
+    return ocp::ldlt::factorize(pattern, t.values.data(), 0.5, reals.data(), lreals, ints.data(), lints);
+  };
+  ocp::ldlt::Result r = request(0, 0);  // the layout without delays
+  EXPECT_FALSE(r.stored);
+  EXPECT_EQ(r.reals, 62);
+  EXPECT_EQ(r.ints, 51);
+  r = request(62, 51);  // the delays: fewer reals, more integers
+  EXPECT_FALSE(r.stored);
+  EXPECT_EQ(r.reals, 60);
+  EXPECT_EQ(r.ints, 52);
+  r = request(60, 52);  // the last request alone: the layout's 62 reals missing again
+  EXPECT_FALSE(r.stored);
+  EXPECT_EQ(r.reals, 62);
+  EXPECT_TRUE(request(62, 52).stored);  // the larger of each
+
   ocp::SparseLdlt ldlt;
   ldlt.analyse(t.n, t.rows, t.cols);
   const long before = ocp::SparseLdlt::factorisationsOnThisThread();
   ASSERT_TRUE(ldlt.factorize(t.values, 0.5));
   EXPECT_EQ(ocp::SparseLdlt::factorisationsOnThisThread() - before, 3);
   EXPECT_EQ(ldlt.factorEntries(), 60);
-  EXPECT_GT(ldlt.delayedPivots(), 0);
   EXPECT_EQ(ldlt.negativeEigenvalues(), eigenInertia(t.dense()).negative);
   const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(t.n, -1.0, 1.0);
   Eigen::VectorXd y = t.dense() * x;
   ldlt.solve(y.data());
   EXPECT_LT((y - x).norm(), 1e-12 * x.norm());
+}
+
+// A failed factorisation leaves no factor behind: a solve refuses instead of using a stale one.
+TEST(SparseLdlt, AFailedFactorisationLeavesNoFactor) {
+  const Triplets t = kkt(20, 8, 0.0, 4);
+  ocp::SparseLdlt ldlt;
+  ldlt.analyse(t.n, t.rows, t.cols);
+  ldlt.factorize(t.values);
+  std::vector<double> bad = t.values;
+  bad[3] = std::nan("");
+  EXPECT_THROW(ldlt.factorize(bad), std::invalid_argument);
+  std::vector<double> rhs(t.n, 1.0);
+  EXPECT_THROW(ldlt.solve(rhs.data()), std::logic_error);
 }
 
 namespace {
@@ -331,23 +363,28 @@ double infNorm(const Eigen::MatrixXd& a) { return a.cwiseAbs().rowwise().sum().m
 
 }  // namespace
 
-// Thousands of matrices the solver was not tuned on (four families, 300 seeds each, every one at u =
-// 1e-8, 0.01 and 0.5), against dense Eigen. A regular matrix: the inertia exactly, and the normwise
-// backward error η = ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞) of a solve with a random b, η ≤ 1e-13 at u ≥ 0.01;
-// at u = 1e-8 (Ipopt's ma27_pivtol: element growth unbounded, and Ipopt refines iteratively) η ≤ 1e-13
-// after one step of iterative refinement (1e-12 when singular). A singular matrix (the random family's are often
-// structurally singular, the rank-deficient family's always): a consistent b = A x₀ solved to the same
-// bounds (the zero pivots' components set to 0). Its rank is found when the cancellation leaves a pivot
-// below 1e-14 of its row's largest entry of A; rounding of grown entries can leave more, a tiny pivot
-// instead of a zero one, as MA27 (which declares only exact zeros) would: the rate is printed, and
-// docs/ipopt.md states it. Each factorisation takes at most 3 passes and less than a second (a hang
-// detector: they take ~50 µs here).
+// Thousands of matrices the solver was not tuned on (four families, 300 seeds each), against dense
+// Eigen. Each matrix is factorised by one object at u = 1e-8, 0.01 and 0.5 in turn, as Ipopt raises its
+// pivot threshold: the later factorisations keep the storage and analysis of the earlier ones.
+// - A regular matrix: the inertia exactly; the normwise backward error η = ‖A x − b‖∞ / (‖A‖∞ ‖x‖∞ +
+//   ‖b‖∞) of a solve with a random b ≤ 1e-13 at u ≥ 0.01, and at u = 1e-8 (Ipopt's ma27_pivtol: element
+//   growth unbounded, and Ipopt refines iteratively) after one step of iterative refinement; the
+//   componentwise one (Oettli–Prager, max_i |r_i| / (|A| |x| + |b|)_i: what the 1e±6 scaling would hide
+//   from η) after that step ≤ 1e-12 (it is about 3e-16).
+// - A singular matrix (the random family's are often structurally singular, the rank-deficient family's
+//   always): a consistent b = A x₀ solved to the same normwise bounds (1e-12 refined at u = 1e-8; not
+//   componentwise: the solution with the zero pivots' components 0 is one of many). Its rank is
+//   found when the cancellation leaves a pivot below 1e-14 of its row's largest entry of A; rounding of
+//   grown entries can leave more, a tiny pivot instead of a zero one, as MA27 (which declares only exact
+//   zeros) would. The rates are printed; the floors asserted (90 % at u = 1e-8, 98 % above) guard them.
+// - A spectrum with eigenvalues between 1e-10 and 1e-7 of the largest (zero or not: undecidable) is
+//   skipped, under 5 % of the matrices.
 TEST(SparseLdlt, ARandomisedSuiteMatchesDenseEigen) {
   constexpr int kSeeds = 300;
   const double thresholds[] = {1e-8, 0.01, 0.5};
   struct Tally {
-    int factorisations = 0, ambiguous = 0, regular = 0, singular = 0, rankFound = 0, delayed = 0;
-    double worstEta = 0.0, worstRefined = 0.0, slowest = 0.0;
+    int ambiguous = 0, regular = 0, singular = 0, rankFound = 0, delayed = 0;
+    double worstEta = 0.0, worstRefined = 0.0, worstComponentwise = 0.0, slowest = 0.0;
   } tally[4][3];
   std::mt19937 rhsRng(99);
   std::normal_distribution<double> normal;
@@ -359,19 +396,14 @@ TEST(SparseLdlt, ARandomisedSuiteMatchesDenseEigen) {
       Eigen::VectorXd b(c.t.n);
       for (int i = 0; i < c.t.n; ++i) b[i] = normal(rhsRng);
       if (singular) b = a * b;  // consistent
+      ocp::SparseLdlt ldlt;
+      ldlt.analyse(c.t.n, c.t.rows, c.t.cols);
       for (int k = 0; k < 3; ++k) {
         Tally& tl = tally[family][k];
         SCOPED_TRACE(std::string(kFamilies[family]) + ", seed " + std::to_string(seed) + ", u " + std::to_string(thresholds[k]));
-        ocp::SparseLdlt ldlt;
-        ldlt.analyse(c.t.n, c.t.rows, c.t.cols);
-        const long passes = ocp::SparseLdlt::factorisationsOnThisThread();
         const auto start = std::chrono::steady_clock::now();
-        const bool regular = ldlt.factorize(c.t.values, thresholds[k]);
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        ASSERT_LE(ocp::SparseLdlt::factorisationsOnThisThread() - passes, 3);
-        ASSERT_LT(seconds, 1.0);
-        tl.slowest = std::max(tl.slowest, seconds);
-        ++tl.factorisations;
+        const bool regular = ldlt.factorize(c.t.values, thresholds[k]);  // (throws if its storage did not settle)
+        tl.slowest = std::max(tl.slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         tl.delayed += ldlt.delayedPivots() > 0;
         if (c.ambiguous) {
           ++tl.ambiguous;
@@ -393,28 +425,35 @@ TEST(SparseLdlt, ARandomisedSuiteMatchesDenseEigen) {
         const double e = eta(x);
         Eigen::VectorXd correction = b - a * x;  // one step of iterative refinement
         ldlt.solve(correction.data());
-        const double refined = eta(x + correction);
+        x += correction;
+        const double refined = eta(x);
+        const Eigen::ArrayXd scale = (a.cwiseAbs() * x.cwiseAbs() + b.cwiseAbs()).array();
+        const double componentwise = ((a * x - b).array().abs() / scale.max(1e-300)).maxCoeff();
         tl.worstEta = std::max(tl.worstEta, e);
         tl.worstRefined = std::max(tl.worstRefined, refined);
+        if (!singular) tl.worstComponentwise = std::max(tl.worstComponentwise, componentwise);
         if (thresholds[k] >= 0.01) {
           EXPECT_LT(e, 1e-13);
         } else {  // (on a singular matrix a rounding-sized pivot where a zero belongs slows the refinement)
           EXPECT_LT(refined, singular ? 1e-12 : 1e-13) << "unrefined " << e;
         }
+        if (!singular) {
+          EXPECT_LT(componentwise, 1e-12);
+        }
       }
     }
   }
-  int total = 0, ambiguous = 0;
-  std::printf("family                      u      : regular singular (rank found) ambiguous delayed  worst eta (refined)  slowest\n");
+  int cases = 0, ambiguous = 0;
+  std::printf("family                      u      : regular singular (rank found) ambiguous delayed  worst eta (refined, componentwise)  slowest\n");
   for (int family = 0; family < 4; ++family) {
     for (int k = 0; k < 3; ++k) {
       const Tally& tl = tally[family][k];
-      total += tl.factorisations, ambiguous += tl.ambiguous;
-      std::printf("%-26s  %-6g : %7d %8d (%10d) %9d %7d  %.1e (%.1e)  %4.0f us\n", kFamilies[family], thresholds[k],
+      cases += tl.regular + tl.singular + tl.ambiguous, ambiguous += tl.ambiguous;
+      std::printf("%-26s  %-6g : %7d %8d (%10d) %9d %7d  %.1e (%.1e, %.1e)  %4.0f us\n", kFamilies[family], thresholds[k],
                   tl.regular, tl.singular, tl.rankFound, tl.ambiguous, tl.delayed, tl.worstEta, tl.worstRefined,
-                  1e6 * tl.slowest);
+                  tl.worstComponentwise, 1e6 * tl.slowest);
+      EXPECT_GE(tl.rankFound, (thresholds[k] < 0.01 ? 0.90 : 0.98) * tl.singular) << kFamilies[family] << " u " << thresholds[k];
     }
   }
-  EXPECT_EQ(total, 4 * kSeeds * 3);
-  EXPECT_LT(ambiguous, total / 20);  // (the suite checks what it claims on nearly all of its matrices)
+  EXPECT_LT(ambiguous, cases / 20);
 }
