@@ -50,12 +50,13 @@ void writeMetadata(const std::string& outDir, const std::string& command, const 
 void writeMpcLog(const std::vector<wbc::MpcRecord>& log, const std::string& path) {
   File mpc(path);
   std::fprintf(mpc.get(), "t,available_t,source,primary_status,primary_ok,late,injected,iterations,primary_model_s,"
-                          "backup_model_s,primary_wall_s,backup_wall_s,backup_injected,friction_violation_N,kinematic_violation_m2\n");
+                          "backup_model_s,primary_wall_s,backup_wall_s,backup_injected,friction_violation_N,kinematic_violation_m2,"
+                          "primary_iterations,primary_start\n");
   for (const wbc::MpcRecord& m : log) {
-    std::fprintf(mpc.get(), "%.3f,%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%.4g,%.4g\n", m.time, m.available,
+    std::fprintf(mpc.get(), "%.3f,%.3f,%s,%s,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%.4g,%.4g,%d,%s\n", m.time, m.available,
                  wbc::toString(m.source), m.primaryStatus, m.primaryOk, m.primaryLate, m.injected, m.iterations,
                  m.primaryModelSeconds, m.backupModelSeconds, m.primarySeconds, m.backupSeconds, m.backupInjected,
-                 m.frictionViolation, m.kinematicViolation);
+                 m.frictionViolation, m.kinematicViolation, m.primaryIterations, m.primaryStart);
   }
 }
 

@@ -32,6 +32,15 @@ warm_options:            # added for warm-started solves
   warm_start_slack_bound_push: 1e-9
   warm_start_slack_bound_frac: 1e-9
   warm_start_mult_bound_push: 1e-9
+recovery_deviation: 0.05 # m/s: a warm start whose measured base velocity is this far off the previous
+                         #   plan's recovers (recovery_options on top of warm_options); 0: never
+recovery_options:        # a larger barrier and pushes: the iterate leaves the old active set
+  mu_init: 1e-4
+  warm_start_bound_push: 1e-4
+  warm_start_bound_frac: 1e-4
+  warm_start_slack_bound_push: 1e-4
+  warm_start_slack_bound_frac: 1e-4
+  warm_start_mult_bound_push: 1e-4
 cold_options:            # added for cold starts: our starting point and duals too (an inactive elastic
                          #   row's slack multiplier ρ, not Ipopt's 1), barrier options.mu_init (0.1 if unset)
   warm_start_init_point: yes

@@ -31,7 +31,16 @@ struct IpoptMpc::Impl {
   int maxIter = 3000;  // Ipopt's max_iter of the options
   MpcSolution seedPlan;  // seed(): the next update's starting point
   bool seeded = false;
-  enum class Start { Cold, Warm, Seeded };
+  enum class Start { Cold, Warm, Recovery, Seeded };
+  static const char* startName(Start s) {
+    switch (s) {
+      case Start::Cold: return "cold";
+      case Start::Warm: return "warm";
+      case Start::Recovery: return "recovery";
+      case Start::Seeded: return "seeded";
+    }
+    return "";
+  }
   Start optionsStart = Start::Cold;  // the start and iteration budget the application's options are set for
   int optionsBudget = -1;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
@@ -57,6 +66,7 @@ struct IpoptMpc::Impl {
     if (app->Initialize("") != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt: Initialize failed");
     app->Options()->GetIntegerValue("max_iter", maxIter, "");  // (accepted by Ipopt above)
     setOptions(*app->Options(), settings.warmOptions);  // (checked)
+    setOptions(*app->Options(), settings.recoveryOptions);  // (checked)
     setOptions(*app->Options(), settings.coldOptions);  // (checked)
     nlp = new CentroidalNlp(formulation, settings);
     prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.w.resize(N + 1), prev.zW.resize(N + 1), prev.r.resize(N + 1);
@@ -124,6 +134,13 @@ struct IpoptMpc::Impl {
     return Start::Warm;
   }
 
+  // A disturbance since the previous plan (a warm start then recovers): the measured x0's linear velocity
+  // off the previous plan's at this time by more than recovery_deviation.
+  bool disturbed(const Vector12& x0) const {
+    return settings.recoveryDeviation > 0.0 &&
+           (x0.segment<3>(6) - prev.x[1].segment<3>(6)).cwiseAbs().maxCoeff() > settings.recoveryDeviation;
+  }
+
   // The seed plan's states, footholds and forces (ray weights with t = w₀ − w₁ − w₂ + w₃ = 0, at least
   // kSeedWeight of f_z / 4 each: interior), central bound multipliers μ / w, zero constraint multipliers.
   void startFromSeed() {
@@ -180,7 +197,7 @@ struct IpoptMpc::Impl {
   // Only a warm start has the warm deadline; a seeded one starts like it, at its own barrier.
   Ipopt::ApplicationReturnStatus solve(Start start) {
     const auto lock = solverLock(settings);
-    const bool warm = start == Start::Warm;
+    const bool warm = start == Start::Warm || start == Start::Recovery;
     const double deadline = warm ? settings.deadline : settings.coldDeadline;
     nlp->deadlineHit = false;
     nlp->iterations = 0;
@@ -196,6 +213,7 @@ struct IpoptMpc::Impl {
     if (start != optionsStart || iterationBudget != optionsBudget) {
       if (warm) {
         setOptions(*app->Options(), settings.warmOptions);
+        if (start == Start::Recovery) setOptions(*app->Options(), settings.recoveryOptions);
       } else if (start == Start::Seeded) {
         setOptions(*app->Options(), settings.warmOptions);
         app->Options()->SetNumericValue("mu_init", settings.seedMuInit);  // (validated: in (0, 1])
@@ -250,7 +268,9 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
   const auto start = std::chrono::steady_clock::now();
   planHorizon(formulation_, input, gait, m.horizon);
   m.nlp->setup(input.x0, m.horizon, input.feet);
-  const Ipopt::ApplicationReturnStatus status = m.solve(m.startingPoint());
+  Impl::Start from = m.startingPoint();
+  if (from == Impl::Start::Warm && m.disturbed(input.x0)) from = Impl::Start::Recovery;
+  const Ipopt::ApplicationReturnStatus status = m.solve(from);
   const CentroidalNlp& p = *m.nlp;
   MpcSolution& s = m.solution;
   s.status = statusName(status, p.deadlineHit);
@@ -260,6 +280,7 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
     s.status = "feasible-at-deadline";
   }
   s.iterations = p.iterations;
+  s.start = Impl::startName(from);
   s.cost = p.ocpCost();  // (Ipopt's own objective is of its relaxed bounds and includes ρ Σ s)
   p.readSolution(m.horizon, s);
   // A converged solve, or one its deadline (iteration budget) stopped, seeds the next warm start: the

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <thread>
 
@@ -146,6 +147,40 @@ TEST(ClosedLoop, WithNoFallbackAndEveryPlanLostTheRobotGoesToDamping) {
   const WalkSummary s = walk(config, "faults-all");
   EXPECT_TRUE(s.fell);  // damping mode ends the walk
   EXPECT_NE(s.dampingReason.find("no valid MPC plan"), std::string::npos) << s.dampingReason;
+}
+
+// Where Ipopt misses every update (an injected failure each time), the chain delivers exactly what the
+// DDP MPC alone delivers: the same time series, byte for byte, through a 2.5 N·s lateral push, in sync
+// and in thread mode. (The fallback is solved on every update from its own warm start: Ipopt's misses
+// do not touch it.)
+TEST(ClosedLoop, WhereIpoptMissesEveryUpdateTheHybridWalksAsDdpAlone) {
+  for (const wbc::MpcMode mode : {wbc::MpcMode::Sync, wbc::MpcMode::Thread}) {
+    WalkConfig config;
+    config.scenario = "stand";
+    config.duration = 2.5;
+    config.controller.variant = ocp::Variant::Footsteps;
+    config.controller.mpcMode = mode;
+    sim::PushConfig push;
+    push.time = 1.57;
+    push.impulse = robot::Vector3(0.0, 2.5, 0.0);
+    config.sim.pushes = {push};
+    WalkConfig hybrid = config;
+    config.controller.solver = wbc::Solver::Ddp;
+    hybrid.controller.solver = wbc::Solver::Ipopt;
+    hybrid.controller.faults = {1.0, wbc::FaultMode::Fail, 1};
+    const std::string name = std::string("hybrid-as-ddp-") + robot::config::name(mode);
+    const WalkSummary alone = walk(config, name + "-ddp");
+    const WalkSummary chain = walk(hybrid, name + "-hybrid");
+    EXPECT_EQ(chain.stats.ddpFallbacks, chain.stats.mpcUpdates);
+    EXPECT_EQ(alone.fell, chain.fell);
+    auto read = [](const std::string& path) {
+      std::ifstream in(path);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const std::string a = read(runFolder(name + "-ddp") + "/timeseries.csv");
+    EXPECT_GT(a.size(), 100000u);
+    EXPECT_TRUE(a == read(runFolder(name + "-hybrid") + "/timeseries.csv")) << robot::config::name(mode);
+  }
 }
 
 TEST(ClosedLoop, EveryLinkOfTheFallbackChainIsReachedByInjection) {

@@ -397,6 +397,53 @@ TEST(IpoptMpc, ElasticModeEqualsTheHardPlanWhereThatIsFeasible) {
   }
 }
 
+// A push (the plant's velocity changed by 0.5 m/s sideways between two updates): with recovery_deviation
+// the next warm start is a recovery (recovery_options: a larger barrier and pushes); without, a plain
+// warm start. Both plan every update; the iterations of the updates after the push are printed.
+TEST(IpoptMpc, APushMakesTheNextWarmStartARecovery) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
+  for (const double deviation : {0.05, 0.0}) {
+    IpoptSettings s;
+    s.deadline = 0.0;  // (iterations, not a budget)
+    s.recoveryDeviation = deviation;
+    IpoptMpc mpc(f, s);
+    std::map<int, std::string> starts;
+    int after = 0;
+    testing_support::runOnCentroidalPlant(
+        mpc, f, soloConstants(), soloComHeight(), 32, [](int) { return Twist2d{}; },
+        [&](const testing_support::LoopStep& st) {
+          EXPECT_TRUE(st.solution.ok) << st.k << " " << st.solution.status;
+          starts[st.k] = st.solution.start;
+          if (st.k >= 20) after += st.solution.iterations;
+          return true;
+        },
+        [](int k, sim::CentroidalPlant& plant) {
+          if (k != 20) return;
+          sim::CentroidalPlant::State pushed = plant.state();
+          pushed.v.y() += 0.5;
+          plant.reset(pushed);
+        });
+    std::printf("recovery_deviation %.2f: the 12 updates from the push took %d iterations\n", deviation, after);
+    EXPECT_EQ(starts[0], "cold");
+    EXPECT_EQ(starts[19], "warm");  // (calm: the plant follows the plan)
+    EXPECT_EQ(starts[20], deviation > 0.0 ? "recovery" : "warm");
+  }
+}
+
+TEST(IpoptMpc, RecoverySettingsAreCheckedByName) {
+  IpoptSettings s;
+  s.recoveryDeviation = -0.1;
+  EXPECT_THROW(s.validate(), robot::config::ConfigError);
+  s.recoveryDeviation = 0.05;
+  s.recoveryOptions["mu_strategy"] = "adaptive";  // not a warm option: the next warm start would keep it
+  try {
+    s.validate();
+    FAIL() << "a recovery option outside warm_options was accepted";
+  } catch (const robot::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("recovery_options.mu_strategy"), std::string::npos) << e.what();
+  }
+}
+
 TEST(IpoptMpc, OnTheModelClockADeadlineIsAnIterationBudget) {
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
   IpoptSettings s;

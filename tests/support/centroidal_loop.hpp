@@ -19,11 +19,12 @@ struct LoopStep {
 };
 
 /// Runs `updates` MPC updates; `reference(k)` is v* at update k; `observe` sees every step and may
-/// return false to stop early.
+/// return false to stop early; `disturb` (optional) may change the plant before update k (a push).
 inline void runOnCentroidalPlant(ocp::CentroidalMpc& mpc, const ocp::CentroidalFormulation& f,
                                  const ocp::RobotConstants& rc, double height, int updates,
                                  const std::function<ocp::Twist2d(int)>& reference,
-                                 const std::function<bool(const LoopStep&)>& observe) {
+                                 const std::function<bool(const LoopStep&)>& observe,
+                                 const std::function<void(int, sim::CentroidalPlant&)>& disturb = {}) {
   using namespace ocp;
   sim::CentroidalPlant plant(rc.mass, rc.inertia, Vector3(0, 0, -rc.gravity));
   sim::CentroidalPlant::State s0;
@@ -40,6 +41,7 @@ inline void runOnCentroidalPlant(ocp::CentroidalMpc& mpc, const ocp::CentroidalF
       if (now[i] && !before[i] && !planned.empty()) feet[i] = planned[1][i];
     }
     before = now;
+    if (disturb) disturb(k, plant);
     const auto& s = plant.state();
     MpcInput in;
     in.x0 << s.p, robot::rpyFromRotation(s.R), s.v, s.w;

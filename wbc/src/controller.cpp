@@ -154,6 +154,8 @@ struct Controller::Impl {
     } else {
       s = &primary->update(in, g);
       rec.primaryModelSeconds = s->modelSeconds;
+      rec.primaryIterations = s->iterations;
+      rec.primaryStart = s->start;
       if (rec.injected) {  // late
         rec.primaryModelSeconds = std::max(rec.primaryModelSeconds, 1.25 * config.mpcBudget);
         if (wallClock) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(1.25 * config.mpcBudget));

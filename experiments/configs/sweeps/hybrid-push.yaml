@@ -1,7 +1,8 @@
 # The hybrid against its fallback: trotting in place, one impulse on the base at one of 8 phases of the
 # 0.48 s trot (every 0.06 s from the FL + HR mid-stance at 1.57 s), lateral (+y) or forward (+x), of 1.5
 # to 3.5 N·s; the footstep MPC with DDP alone and with Ipopt in front of the same DDP (its fallback).
-# Ipopt-with-fallback must survive every cell the DDP MPC survives.
+# Ipopt-with-fallback must survive every cell the DDP MPC survives. The Ipopt MPC's recovery start was
+# chosen on the disjoint pushes of hybrid-push-tuning; report: scripts/hybrid-report.py.
 name: hybrid-push
 description: >-
   Trotting in place, an impulse of 1.5, 2, 2.5, 3 or 3.5 N·s on the base, lateral or forward, at one

@@ -58,6 +58,20 @@ struct IpoptSettings {
       {"warm_start_bound_push", "1e-9"}, {"warm_start_bound_frac", "1e-9"},
       {"warm_start_slack_bound_push", "1e-9"}, {"warm_start_slack_bound_frac", "1e-9"},
       {"warm_start_mult_bound_push", "1e-9"}};
+  /// A recovery start: a warm start after a disturbance, where the previous plan's active set is likely
+  /// wrong (a push, a foot landing early or late). Taken when the measured x0 is off the previous plan's
+  /// state at this time by more than `recovery_deviation` in the base's linear velocity (∞-norm, m/s;
+  /// 0: never). `recovery_options` are then applied on top of `warm_options`: a larger barrier and
+  /// bound pushes, which let the iterate leave the old active set instead of crawling along its
+  /// boundary. Their keys must be keys of `warm_options` (so that the next warm start sets them back).
+  /// 0.05 m/s: chosen on the pushes of the hybrid-push-tuning sweep, the largest threshold with 95 % of
+  /// the updates after a push planned within the budget (docs/ipopt.md).
+  double recoveryDeviation = 0.05;
+  std::map<std::string, std::string> recoveryOptions = {
+      {"mu_init", "1e-4"},
+      {"warm_start_bound_push", "1e-4"}, {"warm_start_bound_frac", "1e-4"},
+      {"warm_start_slack_bound_push", "1e-4"}, {"warm_start_slack_bound_frac", "1e-4"},
+      {"warm_start_mult_bound_push", "1e-4"}};
   /// Applied on top of `options` for cold starts: they too start from our point with our duals (an
   /// inactive elastic row's slack multiplier ρ, where Ipopt's own initialisation would put 1), at the
   /// barrier `options.mu_init` (0.1 if unset) with Ipopt's default warm-start pushes. (The application
@@ -81,6 +95,8 @@ struct IpoptSettings {
     v("feasible_at_deadline", feasibleAtDeadline);
     v("options", options);
     v("warm_options", warmOptions);
+    v("recovery_deviation", recoveryDeviation);
+    v("recovery_options", recoveryOptions);
     v("cold_options", coldOptions);
   }
   void validate() const {
@@ -97,6 +113,12 @@ struct IpoptSettings {
     robot::config::require(seedMuInit > 0.0 && seedMuInit <= 1.0, "seed_mu_init", seedMuInit, "in (0, 1]");
     robot::config::require(feasibleAtDeadline >= 0.0 && feasibleAtDeadline <= 1.0, "feasible_at_deadline",
                            feasibleAtDeadline, "in [0, 1]");
+    robot::config::require(recoveryDeviation >= 0.0 && recoveryDeviation <= 100.0, "recovery_deviation",
+                           recoveryDeviation, "in [0, 100] m/s");
+    for (const auto& [key, value] : recoveryOptions) {
+      robot::config::require(warmOptions.count(key) > 0, "recovery_options." + key, value,
+                             "a key of warm_options (the next warm start sets it back)");
+    }
   }
 };
 
