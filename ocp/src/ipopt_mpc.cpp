@@ -271,6 +271,12 @@ const MpcSolution& IpoptMpc::update(const MpcInput& input, const GaitSchedule& g
   Impl::Start from = m.startingPoint();
   if (from == Impl::Start::Warm && m.disturbed(input.x0)) from = Impl::Start::Recovery;
   const Ipopt::ApplicationReturnStatus status = m.solve(from);
+  if (status == Ipopt::Invalid_Option) {  // (each option was accepted alone: their combination is not)
+    throw robot::config::ConfigError(std::string("Ipopt refused the combination of its options for a ") +
+                                     Impl::startName(from) +
+                                     " start (options, warm_options, recovery_options, cold_options); "
+                                     "options.print_level 5 shows which");
+  }
   const CentroidalNlp& p = *m.nlp;
   MpcSolution& s = m.solution;
   s.status = statusName(status, p.deadlineHit);

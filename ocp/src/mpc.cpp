@@ -146,6 +146,7 @@ void DdpMpc::store() {
 const MpcSolution& DdpMpc::update(const MpcInput& input, const GaitSchedule& gait) {
   const auto start = std::chrono::steady_clock::now();
   build(input, gait);
+  solution_.start = hasPrevious_ ? "warm" : "cold";  // (guess(): the previous solution shifted, if any)
   guess();
   result_ = solver_.solve(settings_);
   store();

@@ -583,7 +583,7 @@ TEST(ClosedLoop, EveryCellOfEveryOutputIsDefined) {
     for (std::size_t i = 1; i < mpc.size(); ++i) {
       ASSERT_EQ(mpc[i].size(), mpc[0].size());
       for (std::size_t c = 0; c < mpc[0].size(); ++c) {
-        if (mpc[0][c] == "source" || mpc[0][c] == "primary_status") {
+        if (mpc[0][c] == "source" || mpc[0][c] == "primary_status" || mpc[0][c] == "primary_start") {
           EXPECT_FALSE(mpc[i][c].empty());
         } else {
           EXPECT_TRUE(std::isfinite(std::stod(mpc[i][c]))) << mpc[0][c] << " = " << mpc[i][c];

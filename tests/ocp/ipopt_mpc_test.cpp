@@ -430,6 +430,21 @@ TEST(IpoptMpc, APushMakesTheNextWarmStartARecovery) {
   }
 }
 
+// Options Ipopt accepts one by one but refuses together at a solve (Invalid_Option): an error naming
+// the option maps, not a run on the fallback.
+TEST(IpoptMpc, OptionsIpoptRefusesTogetherAreAnError) {
+  const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Linear);
+  IpoptSettings s;
+  s.warmOptions["mehrotra_algorithm"] = "yes";  // (needs options the warm start does not set)
+  IpoptMpc mpc(f, s);
+  try {
+    mpc.update(standingInput({0.2, 0.0, 0.0}), GaitSchedule(GaitType::Trot));
+    FAIL() << "the refused combination was not reported";
+  } catch (const robot::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("refused the combination of its options"), std::string::npos) << e.what();
+  }
+}
+
 TEST(IpoptMpc, RecoverySettingsAreCheckedByName) {
   IpoptSettings s;
   s.recoveryDeviation = -0.1;

@@ -41,6 +41,7 @@ class StubMpc final : public ocp::CentroidalMpc {
   StubMpc(std::string name, int horizon) : name_(std::move(name)), horizon_(horizon) {}
   const ocp::MpcSolution& update(const ocp::MpcInput& in, const ocp::GaitSchedule& gait) override {
     ++calls;
+    if (throwing) throw std::runtime_error(name_ + ": an error inside the solver");
     s_ = ocp::MpcSolution{};
     s_.ok = !failing;
     s_.status = failing ? "stub failure" : "stub";
@@ -65,7 +66,7 @@ class StubMpc final : public ocp::CentroidalMpc {
   std::string name() const override { return name_; }
   void seed(const ocp::MpcSolution&) override { ++seeds; }
 
-  bool failing = false;
+  bool failing = false, throwing = false;
   double modelSeconds = 0.001;
   int calls = 0, resets = 0, seeds = 0;
 
@@ -127,6 +128,23 @@ TEST(Controller, HoldsQInitWithRampedStandingTorquesBeforeWalking) {
     EXPECT_TRUE(c.q.isApprox(robot::solo12::qInit()));
     EXPECT_TRUE(c.tau.isApprox((k + 1) / 10.0 * standing, 1e-12)) << k;
     EXPECT_DOUBLE_EQ(c.kp[0], rig.config.kp);
+  }
+}
+
+// An error inside a solve reaches the caller of step(), in sync mode and from the MPC's thread alike (a
+// thread would otherwise end the process), with its message.
+TEST(Controller, AnErrorInsideASolveReachesTheCaller) {
+  for (const MpcMode mode : {MpcMode::Sync, MpcMode::Thread}) {
+    ControllerConfig c = quickStart();
+    c.mpcMode = mode;
+    Rig rig(c);
+    rig.primary->throwing = true;
+    try {
+      rig.run(10 + 2 * 20);
+      FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("stub-primary: an error inside the solver"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <random>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "robot/solo12.hpp"
 
@@ -201,8 +203,14 @@ struct Controller::Impl {
       lock.unlock();
       MpcRecord rec;
       rec.time = jobTime;
-      solveChain(jobInput, jobGait, workSolution, rec);
+      std::exception_ptr error;  // (handed to the control thread, which rethrows it at takeUp)
+      try {
+        solveChain(jobInput, jobGait, workSolution, rec);
+      } catch (...) {
+        error = std::current_exception();
+      }
       lock.lock();
+      failure = error;
       resultRecord = rec;
       resultNode = jobNode;
       std::swap(result, workSolution);
@@ -248,6 +256,7 @@ struct Controller::Impl {
   std::mutex mutex;
   std::condition_variable cv;
   bool stop = false, jobPending = false, resultReady = false;
+  std::exception_ptr failure;  // an error of the MPC thread's last solve
   bool inFlight = false;  // a job dispatched and its result not yet taken up (control thread only)
   long requestTick = 0;
   ocp::MpcInput jobInput;
@@ -453,6 +462,7 @@ void Controller::takeUp() {
   if (!ready) return;
   m.resultReady = false;
   m.inFlight = false;
+  if (m.failure) std::rethrow_exception(std::exchange(m.failure, nullptr));
   m.resultRecord.available = record_.time;
   if (m.resultRecord.source != PlanSource::None) {
     std::swap(m.plan, m.result);

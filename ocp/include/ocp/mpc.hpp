@@ -22,7 +22,7 @@ struct MpcInput {
 struct MpcSolution {
   bool ok = false;
   const char* status = "";  ///< the solver's status word (a literal: no allocation)
-  const char* start = "";   ///< how it started: "warm", "recovery", "seeded", "cold" (Ipopt); "" (DDP)
+  const char* start = "";   ///< how it started: "warm", "cold"; Ipopt also "recovery", "seeded"
   int iterations = 0;
   double cost = 0.0;
   double solveSeconds = 0.0;  ///< wall time of the update (logs only: nothing in a simulated run depends on it)

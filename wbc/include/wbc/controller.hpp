@@ -158,7 +158,7 @@ struct MpcRecord {
   bool primaryOk = false, primaryLate = false, injected = false, backupInjected = false;
   int iterations = 0;          ///< of the plan used (0 for shifted)
   int primaryIterations = 0;   ///< of the primary's solve (0 if none ran)
-  const char* primaryStart = "";  ///< how the primary started (ocp::MpcSolution::start)
+  const char* primaryStart = "none";  ///< how the primary started (ocp::MpcSolution::start); none: not run
   double primarySeconds = 0.0, backupSeconds = 0.0;  ///< wall time (logs only)
   double primaryModelSeconds = 0.0, backupModelSeconds = 0.0;  ///< declared compute time (time_model)
   double available = 0.0;      ///< controller time at which the plan was taken up
