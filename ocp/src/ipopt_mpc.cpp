@@ -55,6 +55,7 @@ struct IpoptMpc::Impl {
     std::vector<std::array<Eigen::Vector4d, kFeet>> w, zW;  // ray weights of the forces and their bound multipliers
     std::vector<std::array<double, kFeet>> lamFz, lamKin, slack, zSlack;
     std::vector<Contacts> contacts, touchdown;
+    double maxSlack = 0.0;  // the largest elastic slack of the plan (m²)
   } prev;
   MpcSolution solution;
 
@@ -135,9 +136,13 @@ struct IpoptMpc::Impl {
   }
 
   // A disturbance since the previous plan (a warm start then recovers): the measured x0's linear velocity
-  // off the previous plan's at this time by more than recovery_deviation.
+  // off the previous plan's at this time by more than recovery_deviation, while that plan met its limits.
+  // A plan that used its elastic slacks (a limit the data make unreachable) is not recovered from: its
+  // least-violating successors crouch, and a robot that took them up fell (a kinematic limit of 0.16 m at
+  // 1 m/s); its warm starts stop at the budget and the fallback's plans stand in, as before.
   bool disturbed(const Vector12& x0) const {
-    return settings.recoveryDeviation > 0.0 &&
+    constexpr double kSlackInUse = 1e-6;  // m²: an inactive row's slack is ~μ/ρ, a used one ≥ 1e-3
+    return settings.recoveryDeviation > 0.0 && prev.maxSlack <= kSlackInUse &&
            (x0.segment<3>(6) - prev.x[1].segment<3>(6)).cwiseAbs().maxCoeff() > settings.recoveryDeviation;
   }
 
@@ -170,6 +175,7 @@ struct IpoptMpc::Impl {
 
   void store() {
     const CentroidalNlp& p = *nlp;
+    prev.maxSlack = 0.0;
     for (int k = 0; k <= N; ++k) {
       const NodeSpec& node = horizon.nodes[k];
       prev.contacts[k] = node.contacts;
@@ -185,6 +191,7 @@ struct IpoptMpc::Impl {
         if (p.rowKinematic(k) >= 0 && node.contacts[i]) prev.lamKin[k][i] = p.lambda[p.rowKinematic(k) + j];
         if (p.varSlack(k) >= 0 && node.contacts[i]) {
           prev.slack[k][i] = p.x[p.varSlack(k) + j], prev.zSlack[k][i] = p.zL[p.varSlack(k) + j];
+          prev.maxSlack = std::max(prev.maxSlack, prev.slack[k][i]);
         }
         if (node.contacts[i]) ++j;
       }

@@ -183,6 +183,22 @@ TEST(ClosedLoop, WhereIpoptMissesEveryUpdateTheHybridWalksAsDdpAlone) {
   }
 }
 
+// A kinematic limit the robot cannot reach (0.16 m: the feet stand ~0.2 m below the shoulders) at 1 m/s.
+// Ipopt's least-violating plans crouch, and a robot that takes them up falls (the knee at its limit within
+// 0.3 s, seen when recovery starts followed such plans). So no recovery start follows a plan that used
+// its elastic slacks: the warm starts stop at their budget, and the walk runs on the DDP fallback.
+TEST(ClosedLoop, AtAnUnreachableKinematicLimitTheHybridWalksOnItsFallback) {
+  WalkConfig config;
+  config.scenario = "custom";
+  config.knots = {{0.0, 0.0, 0.0, 0.0}, {2.0, 1.0, 0.0, 0.0}, {5.0, 1.0, 0.0, 0.0}, {7.0, 0.0, 0.0, 0.0}};
+  config.controller.variant = ocp::Variant::Footsteps;
+  config.controller.solver = wbc::Solver::Ipopt;
+  config.controller.ocp.kinematicLimit = 0.16;
+  const WalkSummary s = walk(config, "unreachable-limit");
+  EXPECT_FALSE(s.fell) << s.dampingReason;
+  EXPECT_GT(s.stats.ddpFallbacks, s.stats.mpcUpdates * 9 / 10);
+}
+
 TEST(ClosedLoop, EveryLinkOfTheFallbackChainIsReachedByInjection) {
   // primary and backup failing half the time: some updates planned by DDP, some by the shifted plan
   WalkConfig config;

@@ -1,8 +1,8 @@
 # Tuning the hybrid's recovery and fallback on pushes disjoint from the evaluation grid (hybrid-push):
 # phases halfway between its phases (every 0.06 s from 1.60 s), impulses between its impulses (1.75 to
-# 3.25 N·s), lateral and forward. The recovery start is chosen here, then evaluated there once: the
+# 3.25 N·s), lateral and forward. The recovery start is chosen here, then evaluated there: the
 # largest recovery_deviation with ≥ 95 % of the updates of the half period after each push planned by
-# Ipopt within the budget (scripts/hybrid-report.py).
+# Ipopt within the budget, else the one with the most (scripts/hybrid-report.py).
 name: hybrid-push-tuning
 description: >-
   Trotting in place, an impulse of 1.75, 2.25, 2.75 or 3.25 N·s on the base, lateral or forward, at
