@@ -263,6 +263,57 @@ void BM_InfeasibleUpdate(benchmark::State& st) {
 }
 BENCHMARK(BM_InfeasibleUpdate)->Arg(0)->Arg(1)->ArgName("after")->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// Recovery after a push, on the CVODE plant: the footstep Ipopt MPC trots in place with the controller's
+// warm budget (19.35 ms of its time model: 20 iterations); before update 48 + 3 p (p = 0..7: 8 phases of
+// the 0.48 s trot) the plant's velocity jumps by J / m sideways, J = 1, 2, 3 N·s. Per push: the
+// iterations Ipopt spends from the push to its first plan within the budget, summed over the updates (a
+// solve its budget stops continues at the next). Counters: their median and p99 over the 24 pushes, and
+// the pushes never recovered within 12 updates. Arg: recovery start off (0) or on (1, the default).
+void BM_RecoveryAfterPush(benchmark::State& st) {
+  const CentroidalFormulation f(OcpConfig{}, constants(), Variant::Footsteps);
+  IpoptSettings s;
+  const DdpSettings ddp;
+  s.deadline = s.coldDeadline = 0.02 - ddp.timeModel.seconds(ddp.maxIterations);
+  if (st.range(0) == 0) s.recoveryDeviation = 0.0;
+  std::vector<double> recover;
+  int never = 0;
+  for (auto _ : st) {
+    recover.clear(), never = 0;
+    for (const double impulse : {1.0, 2.0, 3.0}) {
+      for (int phase = 0; phase < 8; ++phase) {
+        IpoptMpc mpc(f, s);
+        const int pushAt = 48 + 3 * phase;
+        int spent = 0;
+        bool recovered = false;
+        testing_support::runOnCentroidalPlant(
+            mpc, f, constants(), constants().comHeight, pushAt + 12, [](int) { return Twist2d{}; },
+            [&](const testing_support::LoopStep& step) {
+              if (step.k < pushAt || recovered) return !recovered;
+              spent += step.solution.iterations;
+              recovered = step.solution.ok;
+              return !recovered;
+            },
+            [&](int k, sim::CentroidalPlant& plant) {
+              if (k != pushAt) return;
+              sim::CentroidalPlant::State pushed = plant.state();
+              pushed.v.y() += impulse / constants().mass;
+              plant.reset(pushed);
+            });
+        if (recovered) {
+          recover.push_back(spent);
+        } else {
+          ++never;
+        }
+      }
+    }
+  }
+  st.counters["recover_median"] = recover.empty() ? 0.0 : percentile(recover, 0.5);
+  st.counters["recover_p99"] = recover.empty() ? 0.0 : percentile(recover, 0.99);
+  st.counters["never"] = never;
+  st.SetLabel(st.range(0) ? "recovery start past 0.05 m/s" : "plain warm starts");
+}
+BENCHMARK(BM_RecoveryAfterPush)->Arg(0)->Arg(1)->ArgName("recovery")->Unit(benchmark::kMillisecond)->Iterations(1);
+
 // Offline planning: a profile of N nodes (accelerating to 0.5 m/s and turning) solved once, cold, every
 // foothold free; N = 500 is the 10 s forward scenario itself. fresh:1 empties our solver's caches before
 // each plan, as in the first plan of a process (which also first touches its memory).
