@@ -8,11 +8,12 @@ GaitType parseGait(const std::string& name) {
   for (const auto& [gait, candidate] : robot::config::EnumNames<GaitType>::table) {
     if (name == candidate) return gait;
   }
+  const std::string known = robot::config::names<GaitType>();
   if (name == "pace" || name == "bound") {
     throw std::invalid_argument("gait '" + name + "' is not offered: with this MPC and WBC the robot falls within a second "
-                                "(measured); known: static, trot, walk");
+                                "(measured); known: " + known);
   }
-  throw std::invalid_argument("unknown gait '" + name + "' (known: static, trot, walk)");
+  throw std::invalid_argument("unknown gait '" + name + "' (known: " + known + ")");
 }
 
 GaitSchedule::GaitSchedule(GaitType type, int n) : type_(type) {

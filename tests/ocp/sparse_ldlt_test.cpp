@@ -47,6 +47,14 @@ int expectMatchesDense(const Triplets& t, const char* what, double threshold = 0
   return ldlt.delayedPivots();
 }
 
+// ‖x̂ − x‖ / ‖x‖ of solving A x̂ = A x with the factor, x = (−1 … 1).
+double roundTripError(const ocp::SparseLdlt& ldlt, const Triplets& t) {
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(t.n, -1.0, 1.0);
+  Eigen::VectorXd y = t.dense() * x;
+  ldlt.solve(y.data());
+  return (y - x).norm() / x.norm();
+}
+
 }  // namespace
 
 TEST(SparseLdlt, RandomSparseIndefiniteMatchesEigenvalues) {
@@ -197,10 +205,7 @@ TEST(SparseLdlt, AKeptAnalysisServesDriftingValuesUntilItsPairingFails) {
     ASSERT_TRUE(kept.factorize(b.values, 1e-8));
     keptAnalyses += ocp::SparseLdlt::analysesOnThisThread() - before;
     EXPECT_EQ(kept.negativeEigenvalues(), eigenInertia(b.dense()).negative) << round;
-    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(b.n, -1.0, 1.0);
-    Eigen::VectorXd y = b.dense() * x;
-    kept.solve(y.data());
-    EXPECT_LT((y - x).norm(), 1e-8 * x.norm()) << round;
+    EXPECT_LT(roundTripError(kept, b), 1e-8) << round;
     ocp::SparseLdlt fresh;
     fresh.analyse(b.n, b.rows, b.cols);
     before = ocp::SparseLdlt::analysesOnThisThread();
@@ -241,10 +246,7 @@ TEST(SparseLdlt, AKeptAnalysisServesASlackRowGrownWeak) {
   ASSERT_TRUE(kept.factorize(b.values, 1e-8));
   EXPECT_EQ(ocp::SparseLdlt::analysesOnThisThread(), before);
   EXPECT_EQ(kept.negativeEigenvalues(), eigenInertia(b.dense()).negative);
-  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(b.n, -1.0, 1.0);
-  Eigen::VectorXd y = b.dense() * x;
-  kept.solve(y.data());
-  EXPECT_LT((y - x).norm(), 1e-8 * x.norm());
+  EXPECT_LT(roundTripError(kept, b), 1e-8);
 }
 
 TEST(SparseLdlt, BadInputIsAnErrorNamingIt) {
@@ -300,10 +302,7 @@ TEST(SparseLdlt, DelaysThatShrinkTheFactorStillTerminate) {
   EXPECT_EQ(ocp::SparseLdlt::factorisationsOnThisThread() - before, 3);
   EXPECT_EQ(ldlt.factorEntries(), 60);
   EXPECT_EQ(ldlt.negativeEigenvalues(), eigenInertia(t.dense()).negative);
-  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(t.n, -1.0, 1.0);
-  Eigen::VectorXd y = t.dense() * x;
-  ldlt.solve(y.data());
-  EXPECT_LT((y - x).norm(), 1e-12 * x.norm());
+  EXPECT_LT(roundTripError(ldlt, t), 1e-12);
 }
 
 // A failed factorisation leaves no factor behind: a solve refuses instead of using a stale one.
