@@ -8,7 +8,7 @@ find_path(AMD_INCLUDE_DIR amd.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 
 solo_add_layer(ocp NOMALLOC
-  SOURCES src/gait.cpp src/reference.cpp src/formulation.cpp src/ddp.cpp src/shooting.cpp src/mpc.cpp
+  SOURCES src/gait.cpp src/reference.cpp src/formulation.cpp src/ddp.cpp src/shooting.cpp src/mpc.cpp src/al_ddp.cpp
           src/centroidal_nlp.cpp src/ipopt_mpc.cpp src/offline.cpp src/sparse_ldlt.cpp src/ipopt_linear_solver.cpp
           src/ipopt_timers.cpp
   PUBLIC solo::robot

@@ -210,12 +210,15 @@ void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out, st
   for (const auto& [key, name] : metrics) {
     auto& panel = fig.addPanel(name + " vs the DDP penalty weights", "log10 s (penalty weights: friction 10 s, kinematic 1.5 s)", name);
     std::vector<std::pair<double, double>> ddp;  // (log10 s, value), sorted by s
-    double hard = std::nan("");
+    double hard = std::nan(""), augmented = std::nan("");
     for (const RunInfo& r : runs) {
       if (!r.ok || !r.summary.count(key)) continue;
       const double v = std::atof(r.summary.at(key).c_str());
-      if (r.config.controller.solver == wbc::Solver::Ipopt) hard = v;
-      else ddp.emplace_back(std::log10(r.config.controller.ocp.frictionWeight / 10.0), v);
+      switch (r.config.controller.solver) {
+        case wbc::Solver::Ipopt: hard = v; break;
+        case wbc::Solver::AlDdp: augmented = v; break;
+        case wbc::Solver::Ddp: ddp.emplace_back(std::log10(r.config.controller.ocp.frictionWeight / 10.0), v); break;
+      }
     }
     std::sort(ddp.begin(), ddp.end());
     SvgFigure::Series penalty{"DDP, penalty", kColors[0], {}, {}};
@@ -223,6 +226,10 @@ void penaltyFigures(const std::vector<RunInfo>& runs, const std::string& out, st
     panel.series.push_back(penalty);
     if (std::isfinite(hard) && !ddp.empty()) {
       panel.series.push_back({"Ipopt, hard constraints", "#d62728", {ddp.front().first, ddp.back().first}, {hard, hard}, true});
+    }
+    if (std::isfinite(augmented) && !ddp.empty()) {
+      panel.series.push_back({"DDP, augmented Lagrangian", "#2ca02c", {ddp.front().first, ddp.back().first},
+                              {augmented, augmented}, true});
     }
   }
   writeFigure(fig, out, "constraint-vs-penalty.svg", written);
@@ -541,11 +548,14 @@ metrics = {'friction_violation_planned_N': 'planned cone violation (N)',
            'kinematic_violation_planned_m2': 'planned kinematic violation (m²)',
            'rms_forward_mps': 'forward-velocity RMS error (m/s)'}
 ddp = runs[runs.solver == 'ddp'].sort_values('friction_weight'); hard = runs[runs.solver == 'ipopt']
+augmented = runs[runs.solver == 'al-ddp']
 fig, axes = plt.subplots(len(metrics), 1, figsize=(8, 12), sharex=True)
 for ax, (m, label) in zip(axes, metrics.items()):
     ax.semilogx(ddp.friction_weight / 10, ddp[m], 'o-', label='DDP, penalty')
     if len(hard):
         ax.axhline(hard[m].iloc[0], color='r', linestyle='--', label='Ipopt, hard constraints')
+    if len(augmented):
+        ax.axhline(augmented[m].iloc[0], color='g', linestyle=':', label='DDP, augmented Lagrangian')
     ax.set_ylabel(label)
 axes[0].legend(); axes[-1].set_xlabel('penalty weight scale s (friction 10 s, kinematic 1.5 s)')
 save(fig, 'constraint-vs-penalty'))";

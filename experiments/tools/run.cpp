@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   cli.integer("--local-port", "N", "our UDP port (config: link.local_port; 0: any)", localPort, 0, 65535);
   cli.option("--scenario", "NAME", "forward | s-curve | stand | turn | custom (knots in the config)", scenario);
   cli.option("--variant", "NAME", "linear | nonlinear | footsteps", variant);
-  cli.option("--solver", "NAME", "ddp | ipopt", solver);
+  cli.option("--solver", "NAME", "ddp | ipopt | al-ddp", solver);
   cli.number("--duration", "S", "s of walking (0: the scenario's own)", duration);
   cli.option("--out", "DIR", "the run folder (default runs/run-SCENARIO-VARIANT-SOLVER)", out);
   return robot::cli::run(argc, argv, cli, [&] {

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   cli.option("--config", "FILE", "a walk config (default " + configPath + "); unknown keys are errors", configPath);
   cli.option("--scenario", "NAME", "forward | s-curve | stand | turn | custom (knots in the config) | offline", scenario);
   cli.option("--variant", "NAME", "linear | nonlinear | footsteps", variant);
-  cli.option("--solver", "NAME", "ddp (penalty form) | ipopt (hard constraints, DDP fallback)", solver);
+  cli.option("--solver", "NAME", "ddp (penalty form) | ipopt (hard constraints, DDP fallback) | al-ddp (augmented Lagrangian, DDP fallback)", solver);
   cli.option("--offline-plan", "CSV", "with --scenario offline: walk this saved plan (solo12_offline_trajectory's "
              "trajectory.csv) instead of planning", offlinePlan);
   cli.number("--duration", "S", "s of walking (default: the config's; 0: the scenario's own)", duration);

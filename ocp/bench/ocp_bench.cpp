@@ -133,6 +133,63 @@ BENCHMARK(BM_DdpIteration)
     ->ArgNames({"variant", "horizon"})
     ->Unit(benchmark::kMicrosecond);
 
+// The three ways to hold the constraints on the same recorded updates, where they bind: the footstep
+// MPC (or another variant) in closed loop on the CVODE plant accelerating to 1 m/s (0.04 m/s per update)
+// and holding it, the kinematic limit active at the stance feet and the pyramid at the steepest
+// accelerations; 500 updates recorded with the penalty DDP, replayed through the penalty DDP (arg 0),
+// Ipopt (1: warm-started, its MPC deadline as an iteration budget) and the constrained DDP (2: its MPC
+// settings). Counters: per-update median and p99 (ms), iterations, µs per iteration, the largest and
+// median violation of the plans (friction N, kinematic m²). (At 1 m/s Ipopt's plans of the footstep MPC
+// have active kinematic rows and, accelerating, active pyramid rows: al_ddp_test.)
+Recording bindingRecording(Variant variant) {
+  const CentroidalFormulation f(OcpConfig{}, constants(), variant);
+  DdpMpc mpc(f, DdpSettings{});
+  Recording rec;
+  testing_support::runOnCentroidalPlant(
+      mpc, f, constants(), constants().comHeight, 500, [](int k) { return Twist2d{std::min(1.0, 0.04 * k), 0.0, 0.0}; },
+      [&](const testing_support::LoopStep& step) {
+        rec.inputs.push_back(step.input);
+        return true;
+      });
+  return rec;
+}
+
+void BM_ConstraintHandling(benchmark::State& st) {
+  const Variant variant = static_cast<Variant>(st.range(0));
+  const int solver = static_cast<int>(st.range(1));
+  const Recording rec = bindingRecording(variant);
+  const CentroidalFormulation f(OcpConfig{}, constants(), variant);
+  std::unique_ptr<CentroidalMpc> mpc;
+  if (solver == 0) mpc = std::make_unique<DdpMpc>(f, DdpSettings{});
+  if (solver == 1) mpc = std::make_unique<IpoptMpc>(f, IpoptSettings{});
+  if (solver == 2) mpc = std::make_unique<DdpMpc>(f, DdpSettings{}, AlDdpSettings{});
+  ReplayStats r;
+  std::vector<double> friction, kinematic;
+  for (auto _ : st) {
+    replay(*mpc, rec, r, -1, true, [&](const MpcSolution& s) {
+      friction.push_back(frictionViolation(f, s));
+      kinematic.push_back(kinematicViolation(f, s));
+    });
+  }
+  double total = 0.0;
+  for (double t : r.seconds) total += t;
+  st.counters["median_ms"] = 1e3 * percentile(r.seconds, 0.5);
+  st.counters["p99_ms"] = 1e3 * percentile(r.seconds, 0.99);
+  st.counters["iterations"] = r.iterations / r.updates;
+  st.counters["us_per_iteration"] = 1e6 * total / std::max(1.0, r.iterations);
+  st.counters["friction_max_N"] = percentile(friction, 1.0);
+  st.counters["friction_median_N"] = percentile(friction, 0.5);
+  st.counters["kinematic_max_m2"] = percentile(kinematic, 1.0);
+  st.counters["kinematic_median_m2"] = percentile(kinematic, 0.5);
+  st.counters["failures"] = r.failures;
+  st.SetLabel(variantName(variant) + (solver == 0 ? " penalty-ddp" : solver == 1 ? " ipopt" : " al-ddp"));
+}
+BENCHMARK(BM_ConstraintHandling)
+    ->ArgsProduct({{2, 0, 1}, {0, 1, 2}})
+    ->ArgNames({"variant", "solver"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
 const char* solverName(int64_t s) { return s == 0 ? "ldlt" : "mumps"; }
 
 // The Ipopt hard-constraint MPC on the same recorded inputs: warm-started (arg 1 = 1) or cold, no deadline

@@ -33,6 +33,7 @@ const char* toString(DdpStatus s) {
     case DdpStatus::LineSearchFailed: return "line-search-failed";
     case DdpStatus::RegularizationFailed: return "regularization-failed";
     case DdpStatus::NotFinite: return "not-finite";
+    case DdpStatus::LeastViolation: return "least-violation";
   }
   return "?";
 }
@@ -102,6 +103,19 @@ double FddpSolver::rollout() {
   }
   terminal_->calc(data_[N], xs_[N], us_[0].head(0));
   return cost + data_[N].cost;
+}
+
+void FddpSolver::closeGaps(const std::vector<MatrixUX>& gains) {
+  const int N = nodes();
+  StateVector x = x0_;
+  for (int k = 0; k < N; ++k) {
+    const MatrixUX& K = gains[k];
+    if (K.rows() == us_[k].size() && K.cols() == x.size()) us_[k].noalias() += K * (x - xs_[k]);
+    xs_[k] = x;
+    running_[k]->calc(data_[k], xs_[k], us_[k]);
+    x = data_[k].next;
+  }
+  xs_[N] = x;
 }
 
 void FddpSolver::derivatives() {
@@ -307,10 +321,23 @@ DdpResult FddpSolver::solve(const DdpSettings& s) {
     result.status = DdpStatus::NotFinite;
     return result;
   }
+  // out of backward passes (setPassLimit): stopped on the current iterate
+  auto outOfPasses = [&] {
+    if (passLimit_ <= 0 || result.backwardPasses < passLimit_) return false;
+    result.status = DdpStatus::MaxIterations;
+    result.cost = cost;
+    result.gap = maxGap();
+    result.feasible = result.gap <= s.gapTolerance;
+    return true;
+  };
   for (int iter = 0;; ++iter) {
+    if (outOfPasses()) return result;
     derivatives();
     double stop = 0.0, d1 = 0.0, d2 = 0.0;
+    ++result.backwardPasses;
     while (!backwardPass(stop, d1, d2)) {
+      if (outOfPasses()) return result;
+      ++result.backwardPasses;
       increase();
       if (reg_ > s.regularizationMax) {
         result.status = DdpStatus::RegularizationFailed;
@@ -329,7 +356,8 @@ DdpResult FddpSolver::solve(const DdpSettings& s) {
       result.status = DdpStatus::Converged;
       return result;
     }
-    if (iter >= s.maxIterations) {
+    if (iter >= s.maxIterations ||
+        (deadline_ != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() > deadline_)) {
       result.status = DdpStatus::MaxIterations;
       return result;
     }

@@ -347,4 +347,77 @@ double CentroidalFormulation::kinematicPenalty(const NodeSpec& node, const Eigen
   return cost;
 }
 
+// ---------------------------------------------------------------- augmented-Lagrangian form
+
+void CentroidalFormulation::frictionRows(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u,
+                                         std::array<Eigen::Matrix<double, 6, 1>, kFeet>& g) const {
+  for (int i = 0, j = 0; i < kFeet; ++i) {
+    g[i].setZero();
+    if (node.contacts[i]) g[i] = frictionC_ * u.segment<3>(3 * j++) - frictionB_;
+  }
+}
+
+void CentroidalFormulation::kinematicRows(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                          Eigen::Vector4d& g) const {
+  for (int i = 0; i < kFeet; ++i) g[i] = node.contacts[i] ? kinematic(node, i, x, 1.0, nullptr, nullptr) : 0.0;
+}
+
+namespace {
+
+// ψ of one row with its multiplier λ, penalty ρ and cap λ_max, and the multiplier of its gradient
+// (ψ' = min(λ_max, max(0, λ + ρ g)), the curvature along ∇g (ρ while 0 < λ + ρ g < λ_max, else 0).
+struct RowTerm {
+  double value, slope, curvature;
+};
+RowTerm rowTerm(double g, double lambda, double rho, double cap) {
+  const double shifted = lambda + rho * g, base = -lambda * lambda / (2.0 * rho);
+  if (shifted <= 0.0) return {base, 0.0, 0.0};
+  if (shifted <= cap) return {base + shifted * shifted / (2.0 * rho), shifted, rho};
+  const double atCap = (cap - lambda) / rho;  // g where λ + ρ g reaches the cap: ψ continues linearly
+  return {base + cap * cap / (2.0 * rho) + cap * (g - atCap), cap, 0.0};
+}
+
+}  // namespace
+
+double CentroidalFormulation::frictionAugmented(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u,
+                                                const NodeMultipliers& m, double rho, double cap, ControlVector* gu,
+                                                MatrixUU* Huu) const {
+  double value = 0.0;
+  for (int i = 0, j = 0; i < kFeet; ++i) {
+    if (!node.contacts[i]) continue;
+    const Eigen::Matrix<double, kFrictionRows, 1> g = frictionC_ * u.segment<3>(3 * j) - frictionB_;
+    for (int row = 0; row < kFrictionRows; ++row) {
+      const RowTerm t = rowTerm(g[row], m.friction[i][row], rho, cap);
+      value += t.value;
+      const Eigen::Matrix<double, 1, 3> a = frictionC_.row(row);
+      if (gu && t.slope > 0.0) gu->segment<3>(3 * j) += t.slope * a.transpose();
+      if (Huu && t.curvature > 0.0) Huu->block<3, 3>(3 * j, 3 * j) += t.curvature * a.transpose() * a;
+    }
+    ++j;
+  }
+  return value;
+}
+
+double CentroidalFormulation::kinematicAugmented(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                                 const NodeMultipliers& m, double rho, double cap, StateVector* gx,
+                                                 MatrixXX* Hxx) const {
+  if (!m.kinematicRows) return 0.0;
+  double value = 0.0;
+  StateVector grad(nx());
+  for (int i = 0; i < kFeet; ++i) {
+    if (!node.contacts[i]) continue;
+    const RowTerm t = rowTerm(kinematic(node, i, x, 1.0, nullptr, nullptr), m.kinematic[i], rho, cap);
+    value += t.value;
+    if ((!gx && !Hxx) || t.slope <= 0.0) continue;
+    grad.setZero();
+    kinematic(node, i, x, 1.0, &grad, nullptr);  // ∇g
+    if (gx) *gx += t.slope * grad;
+    if (Hxx) {
+      kinematic(node, i, x, t.slope, nullptr, Hxx);  // ψ' ∇²g
+      if (t.curvature > 0.0) *Hxx += t.curvature * grad * grad.transpose();
+    }
+  }
+  return value;
+}
+
 }  // namespace ocp

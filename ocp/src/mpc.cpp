@@ -52,6 +52,26 @@ DdpMpc::DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& sett
   solution_.states.resize(N_ + 1);
 }
 
+DdpMpc::DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& settings, const AlDdpSettings& constrained,
+               SolveClock clock)
+    : DdpMpc(formulation, settings) {
+  robot::config::validate(settings_);
+  al_ = constrained;
+  robot::config::validate(al_);  // (the nested penalties, caps and time model too)
+  constrained_ = true;
+  clock_ = clock;
+  multipliers_.resize(N_ + 1);
+  prevMultipliers_.resize(N_ + 1);
+  for (NodeMultipliers& m : multipliers_) m.setZero();
+  multipliers_[0].kinematicRows = false;  // node 0's state is x0
+  prevK_.resize(N_ + 1);
+  prevStepK_.resize(N_ + 1);
+  gains_.resize(2 * N_ + 1);
+  rho_ = al_.penaltyInit;
+  for (int k = 0; k < N_; ++k) running_[k].setMultipliers(&multipliers_[k], &rho_, &al_.multiplierMax);
+  terminal_.setMultipliers(&multipliers_[N_], &rho_, &al_.multiplierMax);
+}
+
 void DdpMpc::build(const MpcInput& input, const GaitSchedule& gait) {
   planHorizon(f_, input, gait, horizon_);
   const bool footsteps = f_.variant() == Variant::Footsteps;
@@ -125,6 +145,24 @@ void DdpMpc::guess() {
       const bool sameShape = shifted && k + 1 < N_ && prevU_[k + 1].size() == running_[k].nu();
       us[runningPos_[k]] = sameShape ? prevU_[k + 1] : defaultControl(k);
     }
+    if (constrained_) {  // the gains and multipliers by time, like the states
+      const bool shiftedGain = shifted && k + 1 < N_;
+      if (k < N_) gains_[runningPos_[k]] = shiftedGain ? prevK_[k + 1] : MatrixUX(0, 0);
+      if (stepPos_[k] >= 0) gains_[stepPos_[k]] = shifted && prevStep_[k + 1] ? prevStepK_[k + 1] : MatrixUX(0, 0);
+      NodeMultipliers& lambda = multipliers_[k];
+      const bool rows = lambda.kinematicRows;
+      if (hasPrevious_) {
+        lambda = prevMultipliers_[std::min(k + 1, N_)];
+      } else {
+        lambda.setZero();
+      }
+      lambda.kinematicRows = rows;
+      for (int i = 0; i < kFeet; ++i) {
+        if (horizon_.nodes[k].contacts[i]) continue;
+        lambda.friction[i].setZero();
+        lambda.kinematic[i] = 0.0;
+      }
+    }
   }
 }
 
@@ -140,18 +178,29 @@ void DdpMpc::store() {
     }
     if (k < N_) prevU_[k] = us[runningPos_[k]];
   }
+  if (constrained_) {
+    prevMultipliers_ = multipliers_;  // (equal sizes: no allocation)
+    for (int k = 0; k <= N_; ++k) {
+      if (k < N_) prevK_[k] = solver_.gains()[runningPos_[k]];
+      if (stepPos_[k] >= 0) prevStepK_[k] = solver_.gains()[stepPos_[k]];
+    }
+  }
   hasPrevious_ = true;
 }
 
 const MpcSolution& DdpMpc::update(const MpcInput& input, const GaitSchedule& gait) {
   const auto start = std::chrono::steady_clock::now();
   build(input, gait);
-  solution_.start = hasPrevious_ ? "warm" : "cold";  // (guess(): the previous solution shifted, if any)
+  const bool cold = !hasPrevious_;
+  solution_.start = cold ? "cold" : "warm";  // (guess(): the previous solution shifted, if any)
   guess();
-  result_ = solver_.solve(settings_);
+  if (constrained_) solver_.closeGaps(gains_);  // a feasible start: the line search is Armijo's from the first step
+  result_ = constrained_ ? solveConstrained(cold, start) : solver_.solve(settings_);
   store();
+  // a constrained solve that met a non-finite value keeps nothing of it: the next update starts cold
+  if (constrained_ && result_.status == DdpStatus::NotFinite) hasPrevious_ = false;
   solution_.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  solution_.modelSeconds = settings_.timeModel.seconds(result_.iterations);
+  solution_.modelSeconds = (constrained_ ? al_.timeModel : settings_.timeModel).seconds(result_.iterations);
 
   MpcSolution& s = solution_;
   s.ok = result_.ok();

@@ -2,12 +2,29 @@
 
 namespace ocp {
 
+namespace {
+
+// The constraint rows' terms: the paper's penalties, or the augmented-Lagrangian terms when multipliers are set.
+double frictionTerm(const CentroidalFormulation& f, const NodeSpec& node, const Eigen::Ref<const ControlVector>& u,
+                    const NodeMultipliers* m, const AlPenalty* rho, const AlPenalty* cap, ControlVector* gu,
+                    MatrixUU* Huu) {
+  return m ? f.frictionAugmented(node, u, *m, rho->friction, cap->friction, gu, Huu) : f.frictionPenalty(node, u, gu, Huu);
+}
+
+double kinematicTerm(const CentroidalFormulation& f, const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                     const NodeMultipliers* m, const AlPenalty* rho, const AlPenalty* cap, StateVector* gx,
+                     MatrixXX* Hxx) {
+  return m ? f.kinematicAugmented(node, x, *m, rho->kinematic, cap->kinematic, gx, Hxx) : f.kinematicPenalty(node, x, gx, Hxx);
+}
+
+}  // namespace
+
 void CentroidalRunningModel::calc(ActionData& d, const Eigen::Ref<const StateVector>& x,
                                   const Eigen::Ref<const ControlVector>& u) const {
   f_.dynamics(node_, x, u, d.next);
   d.cost = f_.trackingCost(node_, x, nullptr, nullptr) + f_.forceCost(node_, u, nullptr, nullptr) +
-           f_.footholdCost(node_, x, nullptr, nullptr) + f_.frictionPenalty(node_, u, nullptr, nullptr) +
-           f_.kinematicPenalty(node_, x, nullptr, nullptr);
+           f_.footholdCost(node_, x, nullptr, nullptr) + frictionTerm(f_, node_, u, multipliers_, rho_, cap_, nullptr, nullptr) +
+           kinematicTerm(f_, node_, x, multipliers_, rho_, cap_, nullptr, nullptr);
 }
 
 void CentroidalRunningModel::calcDiff(ActionData& d, const Eigen::Ref<const StateVector>& x,
@@ -21,15 +38,15 @@ void CentroidalRunningModel::calcDiff(ActionData& d, const Eigen::Ref<const Stat
   f_.trackingCost(node_, x, &d.Lx, &d.Lxx);
   f_.forceCost(node_, u, &d.Lu, &d.Luu);
   f_.footholdCost(node_, x, &d.Lx, &d.Lxx);
-  f_.frictionPenalty(node_, u, &d.Lu, &d.Luu);
-  f_.kinematicPenalty(node_, x, &d.Lx, &d.Lxx);
+  frictionTerm(f_, node_, u, multipliers_, rho_, cap_, &d.Lu, &d.Luu);
+  kinematicTerm(f_, node_, x, multipliers_, rho_, cap_, &d.Lx, &d.Lxx);
 }
 
 void CentroidalTerminalModel::calc(ActionData& d, const Eigen::Ref<const StateVector>& x,
                                    const Eigen::Ref<const ControlVector>&) const {
   d.next = x;
   d.cost = f_.trackingCost(node_, x, nullptr, nullptr) + f_.footholdCost(node_, x, nullptr, nullptr) +
-           f_.kinematicPenalty(node_, x, nullptr, nullptr);
+           kinematicTerm(f_, node_, x, multipliers_, rho_, cap_, nullptr, nullptr);
 }
 
 void CentroidalTerminalModel::calcDiff(ActionData& d, const Eigen::Ref<const StateVector>& x,
@@ -38,7 +55,7 @@ void CentroidalTerminalModel::calcDiff(ActionData& d, const Eigen::Ref<const Sta
   d.Lxx.setZero();
   f_.trackingCost(node_, x, &d.Lx, &d.Lxx);
   f_.footholdCost(node_, x, &d.Lx, &d.Lxx);
-  f_.kinematicPenalty(node_, x, &d.Lx, &d.Lxx);
+  kinematicTerm(f_, node_, x, multipliers_, rho_, cap_, &d.Lx, &d.Lxx);
 }
 
 void StepModel::calc(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const {

@@ -42,7 +42,8 @@ __all__ = ["ConfigError", "Model", "ModelError", "Mpc", "Walk", "data_directory"
 
 class Mpc(_solo12.Mpc):
     """An MPC of the paper's Table I: variant 'linear' | 'nonlinear' | 'footsteps', solver 'ddp' |
-    'ipopt'; `ocp` overrides keys of ocp/configs/default.yaml, `settings` of ocp/configs/{ddp,ipopt}.yaml.
+    'ipopt' | 'al-ddp'; `ocp` overrides keys of ocp/configs/default.yaml, `settings` of
+    ocp/configs/{ddp,ipopt,al_ddp}.yaml.
     update(x0, feet, reference) returns the plan as a dict: 'forces' (4 × 3, node 0's), 'force_trajectory'
     (N × 4 × 3, the horizon's), 'states' and 'reference' ((N + 1) × 12), 'footholds' ((N + 1) × 4 × 3),
     'contacts' ((N + 1) × 4), 'ok', 'status', 'iterations', 'cost', 'solve_seconds', 'model_seconds',

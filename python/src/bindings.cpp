@@ -69,8 +69,11 @@ class PyMpc {
       mpc_ = std::make_unique<ocp::DdpMpc>(formulation_, robot::config::parse<ocp::DdpSettings>(settingsYaml, "settings"));
     } else if (solver == "ipopt") {
       mpc_ = std::make_unique<ocp::IpoptMpc>(formulation_, robot::config::parse<ocp::IpoptSettings>(settingsYaml, "settings"));
+    } else if (solver == "al-ddp") {  // (its FDDP's line search and regularisation: DdpSettings' defaults)
+      mpc_ = std::make_unique<ocp::DdpMpc>(formulation_, ocp::DdpSettings{},
+                                           robot::config::parse<ocp::AlDdpSettings>(settingsYaml, "settings"));
     } else {
-      throw robot::config::ConfigError("key 'solver' = " + solver + ": must be 'ddp' or 'ipopt'");
+      throw robot::config::ConfigError("key 'solver' = " + solver + ": must be 'ddp', 'ipopt' or 'al-ddp'");
     }
   }
 
@@ -214,7 +217,8 @@ PYBIND11_MODULE(_solo12, m) {
            }, py::arg("q"), py::arg("frame"), py::arg("reference") = "local_world_aligned",
            "6 × nv: [linear; angular]");
 
-  py::class_<PyMpc>(m, "Mpc", "One of the paper's MPCs (linear, nonlinear, footsteps) by DDP (penalties) or Ipopt (hard constraints)")
+  py::class_<PyMpc>(m, "Mpc", "One of the paper's MPCs (linear, nonlinear, footsteps) by DDP (penalties), Ipopt (hard constraints) or "
+                          "the constrained DDP (al-ddp: the same constraints by an augmented Lagrangian)")
       .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&>(),
            py::arg("variant") = "footsteps", py::arg("solver") = "ddp", py::arg("ocp") = "{}", py::arg("settings") = "{}")
       .def("update", &PyMpc::update, py::arg("x0"), py::arg("feet"), py::arg("reference"),

@@ -93,7 +93,7 @@ def standing_input(mpc):
     return x0, feet
 
 
-@pytest.mark.parametrize("solver", ["ddp", "ipopt"])
+@pytest.mark.parametrize("solver", ["ddp", "ipopt", "al-ddp"])
 def test_one_mpc_update_plans_the_weight_on_the_stance_feet(solver):
     mpc = solo12.Mpc("footsteps", solver)
     x0, feet = standing_input(mpc)
@@ -109,8 +109,23 @@ def test_one_mpc_update_plans_the_weight_on_the_stance_feet(solver):
     weight = 2.50000279 * 9.81
     assert abs(plan["forces"][:, 2].sum() - weight) < 0.05 * weight
     assert np.all(plan["forces"][~stance] == 0.0)
-    if solver == "ipopt":  # hard constraints: the pyramid and the kinematic limit met
+    if solver != "ddp":  # the constraints held: the pyramid and the kinematic limit met
         assert plan["friction_violation"] <= 1e-6 and plan["kinematic_violation"] <= 1e-8
+
+
+def test_the_constrained_ddp_holds_the_cone_where_the_penalty_crosses_it():
+    # 0.3 m/s from rest (linear): the first pair pushes on the pyramid's edge; the augmented
+    # Lagrangian holds it, to its violation tolerance, where the penalty crosses it
+    plans = {}
+    for solver in ("ddp", "al-ddp"):
+        mpc = solo12.Mpc("linear", solver, settings={"max_iterations": 200} if solver == "al-ddp" else None)
+        x0, feet = standing_input(mpc)
+        plans[solver] = mpc.update(x0, feet, (0.3, 0.0, 0.0))
+    assert plans["al-ddp"]["ok"] and plans["al-ddp"]["status"] == "converged"
+    assert plans["al-ddp"]["friction_violation"] <= 1e-7
+    assert plans["ddp"]["friction_violation"] > 1e-7
+    with pytest.raises(solo12.ConfigError, match="penalty_growth"):
+        solo12.Mpc("linear", "al-ddp", settings={"penalty_growth": 0.5})
 
 
 def test_ddp_and_ipopt_on_the_same_problem_differ_only_where_the_cone_binds():

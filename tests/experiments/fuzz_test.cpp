@@ -136,6 +136,7 @@ TEST(Fuzz, MutatedConfigsGiveAClearErrorOrAValidRun) {
       {source + "/ocp/configs/default.yaml", "controller.ocp"},
       {source + "/ocp/configs/ddp.yaml", "controller.ddp"},
       {source + "/ocp/configs/ipopt.yaml", "controller.ipopt"},
+      {source + "/ocp/configs/al_ddp.yaml", "controller.al_ddp"},
       {source + "/sim/configs/default.yaml", "sim"},
   };
   std::mt19937 rng(seed(20261216));

@@ -62,6 +62,39 @@ TEST_P(SixMpcs, WalkTheScenarioWithoutFalling) {
   }
 }
 
+// The constrained DDP as the primary (its fallback: the penalty DDP), in both MPC modes: scenario ×
+// variant × mode, the 12 reproduction walks of the other solvers.
+class ConstrainedDdpWalks : public ::testing::TestWithParam<std::tuple<std::string, std::string, std::string>> {};
+
+TEST_P(ConstrainedDdpWalks, WalkTheScenarioWithoutFalling) {
+  const auto& [scenario, variant, mode] = GetParam();
+  WalkConfig config;
+  config.scenario = scenario;
+  config.controller.variant = robot::config::fromName<ocp::Variant>(variant, "variant");
+  config.controller.solver = wbc::Solver::AlDdp;
+  config.controller.mpcMode = robot::config::fromName<wbc::MpcMode>(mode, "mpc_mode");
+  const WalkSummary s = walk(config, scenario + "-" + variant + "-al-ddp-" + mode);
+  EXPECT_FALSE(s.fell) << s.dampingReason;
+  EXPECT_NEAR(s.walkedSeconds, config.profile().duration(), 1e-6);
+  EXPECT_GT(s.minHeight, 0.18);
+  EXPECT_LT(s.rmsForward, 0.1);
+  EXPECT_EQ(s.stats.qpFailures, 0);
+  // it planned (nearly) every update itself; the penalty DDP covered the rest
+  EXPECT_LT(s.stats.primaryFailures, s.stats.mpcUpdates / 10);
+  EXPECT_EQ(s.stats.primaryFailures, s.stats.ddpFallbacks + s.stats.shiftedFallbacks);
+}
+
+INSTANTIATE_TEST_SUITE_P(ClosedLoop, ConstrainedDdpWalks,
+                         ::testing::Combine(::testing::Values("forward", "s-curve"),
+                                            ::testing::Values("linear", "nonlinear", "footsteps"),
+                                            ::testing::Values("sync", "thread")),
+                         [](const auto& p) {
+                           std::string n = std::get<0>(p.param) + "_" + std::get<1>(p.param) + "_" +
+                                           std::get<2>(p.param);
+                           for (char& c : n) c = c == '-' ? '_' : c;
+                           return n;
+                         });
+
 INSTANTIATE_TEST_SUITE_P(ClosedLoop, SixMpcs,
                          ::testing::Combine(::testing::Values("forward", "s-curve"),
                                             ::testing::Values("linear", "nonlinear", "footsteps"),
@@ -101,11 +134,16 @@ TEST(ClosedLoop, TheCompensationTermHalvesTheForwardOscillation) {
   }
 }
 
-TEST(ClosedLoop, ThirtyPercentOfIpoptSolvesFailingTheRobotWalksOnTheFallbacks) {
+// Either constrained primary (Ipopt, the constrained DDP) sits in the same chain: its failures go to the
+// penalty DDP.
+class FailingPrimary : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FailingPrimary, ThirtyPercentOfItsSolvesFailingTheRobotWalksOnTheFallbacks) {
   WalkConfig config;
-  config.controller.solver = wbc::Solver::Ipopt;
+  config.controller.solver = robot::config::fromName<wbc::Solver>(GetParam(), "solver");
   config.controller.faults.fraction = 0.3;
-  const WalkSummary s = walk(config, "faults-fail");
+  const std::string name = "faults-fail-" + GetParam();
+  const WalkSummary s = walk(config, name);
   EXPECT_FALSE(s.fell) << s.dampingReason;
   EXPECT_LT(s.rmsForward, 0.1);
   const double injected = static_cast<double>(s.stats.injectedFaults) / s.stats.mpcUpdates;
@@ -115,12 +153,15 @@ TEST(ClosedLoop, ThirtyPercentOfIpoptSolvesFailingTheRobotWalksOnTheFallbacks) {
   EXPECT_EQ(s.stats.ddpFallbacks, s.stats.primaryFailures);
   EXPECT_EQ(s.stats.shiftedFallbacks, 0);
   // every update is in the solver log with the link of the chain that planned it
-  std::ifstream log(runFolder("faults-fail") + "/mpc.csv");
+  std::ifstream log(runFolder(name) + "/mpc.csv");
   int rows = -1, ddp = 0;
   for (std::string line; std::getline(log, line); ++rows) ddp += line.find(",ddp,") != std::string::npos;
   EXPECT_EQ(rows, s.stats.mpcUpdates);
   EXPECT_EQ(ddp, s.stats.ddpFallbacks);
 }
+
+INSTANTIATE_TEST_SUITE_P(ClosedLoop, FailingPrimary, ::testing::Values("ipopt", "al-ddp"),
+                         [](const auto& p) { return p.param == "al-ddp" ? std::string("al_ddp") : p.param; });
 
 TEST(ClosedLoop, LateSolvesAreRejectedAndTheDdpPlanIsUsed) {
   WalkConfig config;

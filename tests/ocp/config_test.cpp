@@ -13,6 +13,7 @@ TEST(OcpConfig, TheShippedFilesEqualTheDefaults) {
   EXPECT_EQ(toYaml(load<ocp::OcpConfig>(dir + "/default.yaml")), toYaml(ocp::OcpConfig{}));
   EXPECT_EQ(toYaml(load<ocp::DdpSettings>(dir + "/ddp.yaml")), toYaml(ocp::DdpSettings{}));
   EXPECT_EQ(toYaml(load<ocp::IpoptSettings>(dir + "/ipopt.yaml")), toYaml(ocp::IpoptSettings{}));
+  EXPECT_EQ(toYaml(load<ocp::AlDdpSettings>(dir + "/al_ddp.yaml")), toYaml(ocp::AlDdpSettings{}));
 }
 
 TEST(OcpConfig, BadValuesAreNamed) {

@@ -195,6 +195,112 @@ TEST_P(FormulationTest, CostGradientsAndHessiansMatchFiniteDifferences) {
   }
 }
 
+// The augmented-Lagrangian terms ψ of the constrained DDP: value, gradient and (exact) Hessian, at
+// points off the kinks, with rows of each of the four kinds in both families: violated, satisfied but
+// still carrying a multiplier (λ + ρ g > 0), inactive (λ + ρ g < 0), and past the cap (λ + ρ g > λ_max:
+// the linear, ℓ1 part).
+TEST_P(FormulationTest, AugmentedLagrangianTermsMatchFiniteDifferences) {
+  unsigned seed = 40;
+  std::array<std::array<int, 4>, 2> kinds{};  // [friction, kinematic][violated, held, inactive, capped]
+  const double rhoF = 0.3, rhoK = 20.0, capF = 6.0, capK = 2.0;
+  for (const Contacts& contacts : kContactSets) {
+    Case c = randomCase(f, ++seed, contacts);
+    const int nx = f.nx(), nu = c.node.nu();
+    ControlVector u = c.u;
+    u[0] = 2.0 * std::abs(u[2]) + 3.0;  // the first stance foot outside the pyramid
+    StateVector x = c.x;
+    x[2] = 0.17;  // low enough for the kinematic rows to be met, but for:
+    // the first stance foot's foothold 0.2 m out: its kinematic row violated, the others satisfied
+    int first = 0;
+    while (!contacts[first]) ++first;
+    if (f.nx() == 20) {
+      x[12 + 2 * first] += 0.2;
+    } else {
+      c.node.footholds[first].x() += 0.2;
+    }
+    std::array<Eigen::Matrix<double, 6, 1>, kFeet> gf;
+    Eigen::Vector4d gk;
+    f.frictionRows(c.node, u, gf);
+    f.kinematicRows(c.node, x, gk);
+    // multipliers that give every kind: a row's λ from its value and a kind chosen by its index
+    NodeMultipliers m;
+    m.setZero();
+    auto pick = [](double g, double rho, double cap, int which) {
+      if (g > 0.0) return which % 2 ? 0.0 : std::max(0.0, cap - 0.5 * rho * g);  // plain or past the cap
+      return which % 2 ? std::max(0.0, -rho * g + 0.05 * cap) : std::max(0.0, -rho * g - 0.05 * cap);
+    };
+    int index = static_cast<int>(seed);  // (which kind a row gets alternates from case to case)
+    for (int i = 0; i < kFeet; ++i) {
+      if (!contacts[i]) continue;
+      for (int row = 0; row < 6; ++row) m.friction[i][row] = pick(gf[i][row], rhoF, capF, index++);
+      m.kinematic[i] = pick(gk[i], rhoK, capK, index++);
+    }
+    auto classify = [&](int family, double g, double lambda, double rho, double cap) {
+      const double shifted = lambda + rho * g;
+      ASSERT_GT(std::abs(shifted), 1e-3 * cap) << "a kink within the finite-difference step";
+      ASSERT_GT(std::abs(shifted - cap), 1e-3 * cap);
+      ++kinds[family][shifted > cap ? 3 : g > 0 ? 0 : shifted > 0 ? 1 : 2];
+    };
+    for (int i = 0; i < kFeet; ++i) {
+      if (!contacts[i]) continue;
+      for (int row = 0; row < 6; ++row) classify(0, gf[i][row], m.friction[i][row], rhoF, capF);
+      classify(1, gk[i], m.kinematic[i], rhoK, capK);
+    }
+
+    // friction: over u
+    ControlVector gu = ControlVector::Zero(nu);
+    MatrixUU Huu = MatrixUU::Zero(nu, nu);
+    const double psiF = f.frictionAugmented(c.node, u, m, rhoF, capF, &gu, &Huu);
+    EXPECT_DOUBLE_EQ(psiF, f.frictionAugmented(c.node, u, m, rhoF, capF, nullptr, nullptr));
+    const Eigen::MatrixXd numGu = centralJacobianOf(
+        [&](const Eigen::VectorXd& v) {
+          return Eigen::VectorXd::Constant(1, f.frictionAugmented(c.node, v, m, rhoF, capF, nullptr, nullptr));
+        },
+        u);
+    const Eigen::MatrixXd numHuu = centralJacobianOf(
+        [&](const Eigen::VectorXd& v) {
+          ControlVector g = ControlVector::Zero(nu);
+          f.frictionAugmented(c.node, v, m, rhoF, capF, &g, nullptr);
+          return Eigen::VectorXd(g);
+        },
+        u);
+    EXPECT_NEAR((numGu.transpose() - Eigen::VectorXd(gu)).norm(), 0.0, 1e-7 * (1.0 + gu.norm()));
+    EXPECT_NEAR((numHuu - Eigen::MatrixXd(Huu)).norm(), 0.0, 1e-6 * (1.0 + Huu.norm()));
+
+    // kinematic: over x
+    StateVector gx = StateVector::Zero(nx);
+    MatrixXX Hxx = MatrixXX::Zero(nx, nx);
+    const double psiK = f.kinematicAugmented(c.node, x, m, rhoK, capK, &gx, &Hxx);
+    EXPECT_DOUBLE_EQ(psiK, f.kinematicAugmented(c.node, x, m, rhoK, capK, nullptr, nullptr));
+    const Eigen::MatrixXd numGx = centralJacobianOf(
+        [&](const Eigen::VectorXd& v) {
+          return Eigen::VectorXd::Constant(1, f.kinematicAugmented(c.node, v, m, rhoK, capK, nullptr, nullptr));
+        },
+        x);
+    const Eigen::MatrixXd numHxx = centralJacobianOf(
+        [&](const Eigen::VectorXd& v) {
+          StateVector g = StateVector::Zero(nx);
+          f.kinematicAugmented(c.node, v, m, rhoK, capK, &g, nullptr);
+          return Eigen::VectorXd(g);
+        },
+        x);
+    EXPECT_NEAR((numGx.transpose() - Eigen::VectorXd(gx)).norm(), 0.0, 1e-7 * (1.0 + gx.norm()));
+    EXPECT_NEAR((numHxx - Eigen::MatrixXd(Hxx)).norm(), 0.0, 1e-6 * (1.0 + Hxx.norm())) << numHxx << "\n\n" << Hxx;
+
+    // λ = 0 and every row satisfied: ψ = 0, so the term adds nothing to the penalty-free problem
+    NodeMultipliers none;
+    none.setZero();
+    ControlVector inside = ControlVector::Zero(nu);
+    for (int j = 0; j < nu / 3; ++j) inside[3 * j + 2] = 10.0;
+    EXPECT_EQ(f.frictionAugmented(c.node, inside, none, rhoF, capF, nullptr, nullptr), 0.0);
+    none.kinematicRows = false;
+    EXPECT_EQ(f.kinematicAugmented(c.node, x, none, rhoK, capK, nullptr, nullptr), 0.0);
+  }
+  for (int family = 0; family < 2; ++family) {
+    for (int kind = 0; kind < 4; ++kind) EXPECT_GT(kinds[family][kind], 0) << "family " << family << ", kind " << kind;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Variants, FormulationTest,
                          ::testing::Values(Variant::Linear, Variant::Nonlinear, Variant::Footsteps),
                          [](const auto& param) { return variantName(param.param); });

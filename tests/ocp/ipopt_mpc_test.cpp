@@ -19,17 +19,7 @@ double SysTime();
 
 namespace {
 
-MpcInput standingInput(const Twist2d& ref, double vx0 = 0.0) {
-  MpcInput in;
-  in.height = soloComHeight();
-  in.x0[2] = in.height;
-  in.x0[6] = vx0;
-  const FootVectors feet = feetUnderShoulders(0, 0, 0, OcpConfig{}.footholdHeight);
-  for (int i = 0; i < kFeet; ++i) in.feet[i] = feet[i];
-  in.reference = ref;
-  in.velocity = Vector3(vx0, 0.0, 0.0);
-  return in;
-}
+using testing_support::standingInput;
 
 IpoptSettings precise() {
   IpoptSettings s;

@@ -32,3 +32,31 @@ TEST(NoMalloc, MpcUpdatesDoNotAllocate) {
     EXPECT_GT(iterations, 0);  // the solver did work
   }
 }
+
+// The constrained DDP's updates, where the rows bind (accelerating to 1 m/s: the kinematic limit and
+// the pyramid) and its multipliers, penalties and gains shift with the states.
+TEST(NoMalloc, ConstrainedDdpUpdatesDoNotAllocate) {
+  for (Variant v : {Variant::Linear, Variant::Nonlinear, Variant::Footsteps}) {
+    const CentroidalFormulation f(OcpConfig{}, soloConstants(), v);
+    DdpMpc mpc(f, DdpSettings{}, AlDdpSettings{});
+    GaitSchedule gait(GaitType::Trot);
+    MpcInput in;
+    in.height = soloComHeight();
+    in.x0[2] = in.height;
+    in.feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
+    in.reference = {1.0, 0.0, 0.0};
+    mpc.update(in, gait);  // sizes the buffers
+    long allocations = 0;
+    int outer = 0;
+    for (int k = 0; k < 30; ++k) {
+      gait.roll();
+      in.x0[6] = 0.03 * k;
+      testing_support::NoMallocScope guard;
+      (void)mpc.update(in, gait);
+      allocations += guard.count();
+      outer += mpc.lastResult().outerIterations;
+    }
+    EXPECT_EQ(allocations, 0) << variantName(v);
+    EXPECT_GT(outer, 0) << variantName(v);  // the multipliers moved
+  }
+}

@@ -23,6 +23,21 @@ inline ocp::FootVectors feetUnderShoulders(double x, double y, double yaw, doubl
   return feet;
 }
 
+namespace testing_support {
+/// Standing on the feet under the shoulders at the standing CoM height, base velocity vx0 forward, the
+/// reference ref: the MPC input of the single-update tests.
+inline ocp::MpcInput standingInput(const ocp::Twist2d& ref, double vx0 = 0.0) {
+  ocp::MpcInput in;
+  in.height = soloComHeight();
+  in.x0[2] = in.height;
+  in.x0[6] = vx0;
+  in.feet = feetUnderShoulders(0, 0, 0, ocp::OcpConfig{}.footholdHeight);
+  in.reference = ref;
+  in.velocity = robot::Vector3(vx0, 0.0, 0.0);
+  return in;
+}
+}  // namespace testing_support
+
 /// The largest difference between two plans of the same horizon: states, forces and footholds.
 inline double planDifference(const ocp::MpcSolution& a, const ocp::MpcSolution& b) {
   double d = 0.0;

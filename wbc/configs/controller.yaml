@@ -1,11 +1,11 @@
 # The walking controller (wbc::ControllerConfig). Every key is optional; an unknown key is an error.
-# The sections ocp, ddp, ipopt and estimator take the values of ocp/configs/{default,ddp,ipopt}.yaml and
-# the estimator's defaults when left out.
+# The sections ocp, ddp, ipopt, al_ddp and estimator take the values of
+# ocp/configs/{default,ddp,ipopt,al_ddp}.yaml and the estimator's defaults when left out.
 variant: footsteps       # linear | nonlinear | footsteps (the paper's Table I)
-solver: ddp              # ddp (penalty form, our FDDP) | ipopt (hard constraints)
+solver: ddp              # ddp (penalty form, our FDDP) | ipopt (hard constraints) | al-ddp (the same constraints by an augmented Lagrangian around our FDDP)
 mpc_mode: sync           # sync: solved in the control tick that asks | thread: its own thread, the plan taken up when ready
 timing: model            # model: each solver's declared time_model (deterministic, any load) | wall: measured (real time)
-fallback: true           # Ipopt → DDP of the same problem → previous plan shifted → damping
+fallback: true           # Ipopt or al-ddp → DDP of the same problem → previous plan shifted → damping
 mpc_budget: 0.02         # s (on the timing clock): a slower primary solve is late and its plan rejected
 ipopt_start: ddp         # an Ipopt primary starts from: ddp: the fallback's DDP plan of the same update (solved first) when it meets every hard constraint, else as own | own: its previous solution shifted (the reference when none)
 gait: trot               # trot | walk | static (standing only)

@@ -61,6 +61,7 @@ void ControllerConfig::validate() const {
   ocp.validate();
   ddp.validate();
   ipopt.validate();
+  alDdp.validate();
   estimator.validate();
   const double ticks = ocp.dt / estimator.dt;
   require(std::abs(ticks - std::round(ticks)) < 1e-9 && ticks >= 1.0, "ocp.dt", ocp.dt,
@@ -79,8 +80,8 @@ bool finite(const robot::SensorData& s) {
 // The primary's deadlines capped at mpc_budget, less the DDP's worst case when that is solved first: a
 // solve is never waited for (sync) or run (thread) past the time after which its plan would be rejected
 // as late; a cold start that needs longer continues from its stopped iterate at the next update.
-ocp::IpoptSettings primarySettings(const ControllerConfig& c) {
-  ocp::IpoptSettings s = c.ipopt;
+template <class Settings>
+Settings primarySettings(const ControllerConfig& c, Settings s) {
   const double budget = c.mpcBudget - backupFirstSeconds(c);
   for (double* d : {&s.deadline, &s.coldDeadline}) *d = *d > 0.0 ? std::min(*d, budget) : budget;
   return s;
@@ -140,7 +141,7 @@ struct Controller::Impl {
     if (backup) {  // (drawn before the solves: the same sequence whichever solves first)
       rec.backupInjected = faultsOn && config.faults.backupFraction > 0.0 && uniform(backupRng) < config.faults.backupFraction;
     }
-    const bool seedFirst = backup && config.ipoptStart == IpoptStart::Ddp;
+    const bool seedFirst = backup && config.solver == Solver::Ipopt && config.ipoptStart == IpoptStart::Ddp;
     if (seedFirst) {
       b = &solveBackup(in, g, rec);
       // a plan that meets every hard constraint (else Ipopt's own start is the better one)
@@ -269,8 +270,12 @@ struct Controller::Impl {
 
 Controller::Solvers Controller::configuredSolvers(const ControllerConfig& c, const ocp::CentroidalFormulation& formulation) {
   Solvers s;
-  if (c.solver == Solver::Ipopt) {
-    s.primary = std::make_unique<ocp::IpoptMpc>(formulation, primarySettings(c), c.timing);
+  if (c.solver == Solver::Ipopt || c.solver == Solver::AlDdp) {
+    if (c.solver == Solver::Ipopt) {
+      s.primary = std::make_unique<ocp::IpoptMpc>(formulation, primarySettings(c, c.ipopt), c.timing);
+    } else {
+      s.primary = std::make_unique<ocp::DdpMpc>(formulation, c.ddp, primarySettings(c, c.alDdp), c.timing);
+    }
     if (c.fallback) s.backup = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);
   } else {
     s.primary = std::make_unique<ocp::DdpMpc>(formulation, c.ddp);

@@ -1,6 +1,7 @@
 #pragma once
 // A shooting problem and our FDDP solver (Mayne's DDP with Mastalli et al.'s feasibility-driven gaps,
 // Gauss–Newton Hessians). All buffers are sized at construction: solve() does not allocate.
+#include <chrono>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -78,19 +79,116 @@ struct DdpSettings {
   }
 };
 
-enum class DdpStatus { Converged, MaxIterations, LineSearchFailed, RegularizationFailed, NotFinite };
+/// Penalty parameters ρ of the augmented-Lagrangian terms, one per row family (their units differ).
+struct AlPenalty {
+  double friction = 1.0;   ///< friction rows (N): objective units per N²
+  double kinematic = 1.0;  ///< kinematic rows (m²): objective units per m⁴
+  template <class V>
+  void fields(V& v) {
+    v("friction", friction);
+    v("kinematic", kinematic);
+  }
+  void validate() const {
+    require(std::isfinite(friction) && friction > 0.0, "friction", friction, "> 0 and finite");
+    require(std::isfinite(kinematic) && kinematic > 0.0, "kinematic", kinematic, "> 0 and finite");
+  }
+};
+
+/// The constrained DDP (solver "al-ddp"): the friction pyramid, the f_z bounds and the kinematic limit
+/// as inequality rows g ≤ 0 held by an augmented Lagrangian (Powell–Hestenes–Rockafellar) over the
+/// penalty-free formulation. Outer iterations: FDDP on the cost plus ψ(g; λ, ρ) until stationary, then
+/// the multipliers λ ← min(λ_max, max(0, λ + ρ g)) and, in a row family whose violation did not shrink
+/// by `progress`, ρ ← min(ρ_max, growth ρ). (The multipliers move after a stationary inner solve only:
+/// moved on an unfinished one, they overshoot, and within a 10-iteration budget the plans violated the
+/// rows by up to 7 N where the penalty DDP's did by 9e-3 N; docs/al-ddp.md.) Stops when the FDDP step is
+/// stationary (Σ‖Q_u‖² ≤ stationarity_tolerance, gaps closed) and every row meets
+/// |max(g, −λ/ρ)| ≤ violation_tolerance (feasibility and complementarity). The caps λ_max make an
+/// unreachable row an exact ℓ1 penalty of weight λ_max, the way Ipopt's elastic slacks do: the plan is
+/// then the least-violating one (status "least-violation"). Multipliers and penalties are warm-started
+/// across MPC updates, shifted one node like the states (ρ decays by one growth factor per update,
+/// not below ρ_init). The line search, regularisation and gap tolerance are the FDDP's (DdpSettings).
+struct AlDdpSettings {
+  /// Iterations per warm update, all outer iterations together. An iteration is one FDDP backward pass
+  /// with its derivatives and line search (a step, the test that stops a solve, or a retry at a
+  /// larger regularisation): what the time is spent on. (The penalty DDP counts accepted steps.)
+  int maxIterations = 10;
+  int coldMaxIterations = 50;  ///< the same for a cold start (the first update)
+  /// s per warm / cold update (0: none): on the model clock an iteration budget
+  /// (timeModel.iterationsWithin), on the wall clock a time limit; capped by the controller at mpc_budget.
+  double deadline = 0.02, coldDeadline = 0.1;
+  SolveTimeModel timeModel{2.5e-4, 5e-5};  ///< declared compute time (s): the footstep MPC on the reference machine
+  double stationarityTolerance = 1e-9;     ///< on Σ‖Q_u‖² of the augmented problem
+  /// The inner solves' tolerance on Σ‖Q_u‖² at the first outer iteration, ×0.1 at each one after it
+  /// (not below stationarity_tolerance): the multipliers move once the inner solve is that stationary.
+  double innerTolerance = 1e-4;
+  double violationTolerance = 1e-7;        ///< on |max(g, −λ/ρ)| per row (N for friction, m² for kinematic rows)
+  AlPenalty penaltyInit{10.0, 1e2};        ///< ρ at a cold start
+  /// ρ_max: larger ones leave the inner Newton steps badly scaled (the line search then stalls)
+  AlPenalty penaltyMax{1e4, 1e4};
+  double penaltyGrowth = 10.0;
+  double progress = 0.25;                  ///< the violation a family must reach relative to its last outer iteration
+  /// λ_max: above every multiplier of a reachable row (objective units per N, per m²). The kinematic
+  /// cap equals Ipopt's elastic_weight, so both give the same least-violating plan's ℓ1 weight; the
+  /// friction rows, exact in Ipopt's elastic mode, get a cap no plan reaches (a least-violating plan
+  /// leans on them with multipliers far above their usual ones).
+  AlPenalty multiplierMax{1e8, 1e4};
+
+  template <class V>
+  void fields(V& v) {
+    v("max_iterations", maxIterations);
+    v("cold_max_iterations", coldMaxIterations);
+    v("deadline", deadline);
+    v("cold_deadline", coldDeadline);
+    v("time_model", timeModel);
+    v("stationarity_tolerance", stationarityTolerance);
+    v("violation_tolerance", violationTolerance);
+    v("inner_tolerance", innerTolerance);
+    v("penalty_init", penaltyInit);
+    v("penalty_max", penaltyMax);
+    v("penalty_growth", penaltyGrowth);
+    v("progress", progress);
+    v("multiplier_max", multiplierMax);
+  }
+  void validate() const {
+    using robot::config::require;
+    require(maxIterations >= 2 && maxIterations <= 10000, "max_iterations", maxIterations, "in [2, 10000]");
+    require(coldMaxIterations >= 2 && coldMaxIterations <= 10000, "cold_max_iterations", coldMaxIterations, "in [2, 10000]");
+    require(deadline >= 0.0 && deadline <= 3600.0, "deadline", deadline, "in [0, 3600] s");
+    require(coldDeadline >= 0.0 && coldDeadline <= 3600.0, "cold_deadline", coldDeadline, "in [0, 3600] s");
+    require(stationarityTolerance > 0.0 && stationarityTolerance < 1.0, "stationarity_tolerance", stationarityTolerance,
+            "in (0, 1)");
+    require(violationTolerance > 0.0 && violationTolerance < 1.0, "violation_tolerance", violationTolerance, "in (0, 1)");
+    require(innerTolerance >= stationarityTolerance && innerTolerance < 1e6, "inner_tolerance", innerTolerance,
+            ">= stationarity_tolerance and below 1e6");
+    require(penaltyGrowth > 1.0 && penaltyGrowth <= 1e6, "penalty_growth", penaltyGrowth, "in (1, 1e6]");
+    require(progress > 0.0 && progress < 1.0, "progress", progress, "in (0, 1)");
+    require(penaltyMax.friction >= penaltyInit.friction, "penalty_max.friction", penaltyMax.friction,
+            ">= penalty_init.friction");
+    require(penaltyMax.kinematic >= penaltyInit.kinematic, "penalty_max.kinematic", penaltyMax.kinematic,
+            ">= penalty_init.kinematic");
+  }
+};
+
+enum class DdpStatus { Converged, MaxIterations, LineSearchFailed, RegularizationFailed, NotFinite, LeastViolation };
 const char* toString(DdpStatus s);
 
 struct DdpResult {
   DdpStatus status = DdpStatus::MaxIterations;
   int iterations = 0;   ///< accepted steps
+  int backwardPasses = 0;  ///< derivatives and backward passes computed (each step's, the final test's, retries)
   double cost = 0.0;
   double stop = 0.0;    ///< Σ‖Q_u‖² at the last backward pass
   double gap = 0.0;     ///< max |gap| of the returned trajectory
   bool feasible = false;  ///< gap ≤ gap_tolerance: the trajectory is a rollout of its controls
-  /// A plan to use: converged, or out of iterations on a feasible trajectory (the MPC's usual 10-iteration
-  /// update). Not one with open gaps, nor a failed line search, regularisation or a non-finite value.
-  bool ok() const { return status == DdpStatus::Converged || (status == DdpStatus::MaxIterations && feasible); }
+  double violation = 0.0; ///< constrained DDP: the largest |max(g, −λ/ρ)| of its rows (N or m²)
+  int outerIterations = 0;  ///< constrained DDP: multiplier updates
+  /// A plan to use: converged (the constrained DDP: also to the least-violating plan), or out of iterations
+  /// on a feasible trajectory (the MPC's usual 10-iteration update; the constrained DDP's violation is
+  /// reported). Not one with open gaps, nor a failed line search, regularisation or a non-finite value.
+  bool ok() const {
+    return status == DdpStatus::Converged || status == DdpStatus::LeastViolation ||
+           (status == DdpStatus::MaxIterations && feasible);
+  }
 };
 
 /// FDDP over up to `capacity` running nodes. The guess (xs, us) may be infeasible (xs[0] ≠ x0, or
@@ -105,6 +203,15 @@ class FddpSolver {
   void setProblem(const Eigen::Ref<const StateVector>& x0, const std::vector<const ActionModel*>& running,
                   const ActionModel& terminal);
   DdpResult solve(const DdpSettings& settings);
+  /// Makes the guess a rollout from x0: u_k ← u_k + K_k (x_k − x̄_k) along the new states x_k (x̄_k: the
+  /// guess's), x_{k+1} = f(x_k, u_k). `gains`: one per node, by sequence position (a gain whose size does
+  /// not match its node's counts as zero). The solve then starts feasible, on its Armijo line search.
+  void closeGaps(const std::vector<MatrixUX>& gains);
+  /// A wall-clock limit for the solves that follow (checked before each step; max(): none).
+  void setDeadline(std::chrono::steady_clock::time_point deadline) { deadline_ = deadline; }
+  /// At most this many backward passes (regularisation retries included) per solve; 0: no limit. A
+  /// solve out of them stops on its current iterate with status MaxIterations.
+  void setPassLimit(int passes) { passLimit_ = passes; }
 
   int nodes() const { return static_cast<int>(running_.size()); }
   std::vector<StateVector>& xs() { return xs_; }     ///< nodes() + 1 states: the guess in, the solution out
@@ -132,6 +239,8 @@ class FddpSolver {
   std::vector<MatrixUU> Quu_;
   Eigen::LLT<MatrixUU> llt_;
   double reg_ = 0.0;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
+  int passLimit_ = 0;
 };
 
 }  // namespace ocp

@@ -24,6 +24,19 @@ struct StepSpec {
   int nu() const { return 2 * stanceCount(touchdown); }
 };
 
+/// Multiplier estimates λ ≥ 0 of one node's inequality rows (augmented-Lagrangian DDP), by foot so
+/// that they shift across MPC updates with the feet: the 6 friction rows of a stance foot (the order of
+/// CentroidalFormulation::frictionMatrix) and its kinematic row. Entries of feet without the row are 0.
+struct NodeMultipliers {
+  std::array<Eigen::Matrix<double, 6, 1>, kFeet> friction{};
+  Eigen::Vector4d kinematic = Eigen::Vector4d::Zero();
+  bool kinematicRows = true;  ///< false at node 0, whose state is the fixed x0 (the rows are constants)
+  void setZero() {
+    for (auto& f : friction) f.setZero();
+    kinematic.setZero();
+  }
+};
+
 /// The formulation. State x = [p (CoM), rpy, v, ω] (12), and for the footstep variant the footholds
 /// [r_FL,x, r_FL,y, …, r_HR,y] (8) appended. Control of a running node: the 3D forces of the stance feet,
 /// in foot order (3 nc). Dynamics (semi-implicit Euler of eq. 10 without ω × Iω):
@@ -93,6 +106,24 @@ class CentroidalFormulation {
                          MatrixUU* Huu) const;
   double kinematicPenalty(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, StateVector* gx,
                           MatrixXX* Hxx) const;
+
+  // ---- augmented-Lagrangian form (the constrained DDP): rows g ≤ 0 with multipliers λ ≥ 0, penalty
+  // ρ and cap λ_max enter as the PHR term ψ = (max(0, λ + ρ g)² − λ²) / (2ρ) while λ + ρ g ≤ λ_max,
+  // continued linearly with slope λ_max beyond (an exact ℓ1 penalty of weight λ_max on a row whose
+  // multiplier is capped). Its gradient is λ̂ ∇g with λ̂ = min(λ_max, max(0, λ + ρ g)), the first-order
+  // multiplier update; its Hessian is exact: ρ ∇g ∇gᵀ (where 0 < λ + ρ g < λ_max) + λ̂ ∇²g. ψ is C¹; its
+  // Hessian jumps where λ + ρ g crosses 0 or λ_max. ----
+
+  /// ψ of the friction rows of the stance feet (λ: m.friction).
+  double frictionAugmented(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u, const NodeMultipliers& m,
+                           double rho, double cap, ControlVector* gu, MatrixUU* Huu) const;
+  /// ψ of the kinematic rows of the stance feet (λ: m.kinematic; none when !m.kinematicRows).
+  double kinematicAugmented(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, const NodeMultipliers& m,
+                            double rho, double cap, StateVector* gx, MatrixXX* Hxx) const;
+  /// The rows' values g (by foot; 0 for feet without them), for the multiplier updates and the stopping test.
+  void frictionRows(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u,
+                    std::array<Eigen::Matrix<double, 6, 1>, kFeet>& g) const;
+  void kinematicRows(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, Eigen::Vector4d& g) const;
 
  private:
   // Lever arm of foot i: rᵢ − c.

@@ -1,4 +1,5 @@
 #pragma once
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -65,19 +66,36 @@ class CentroidalMpc {
 
 /// The paper's MPC: the penalty form of the OCP solved by our FDDP, warm-started from the previous
 /// solution shifted by one node (states, forces, step lengths); only the node data are rebuilt each update.
+/// With AlDdpSettings, the constrained DDP ("al-ddp"): the same shooting problem without penalties, its
+/// rows held by the augmented Lagrangian of AlDdpSettings, multipliers shifted with the states.
 class DdpMpc final : public CentroidalMpc {
  public:
   DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& settings);
+  /// The constrained DDP; `settings`: its FDDP's line search, regularisation and gap tolerance.
+  DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& settings, const AlDdpSettings& constrained,
+         SolveClock clock = SolveClock::Model);
   const MpcSolution& update(const MpcInput& input, const GaitSchedule& gait) override;
   void reset() override { hasPrevious_ = false; }
-  std::string name() const override { return variantName(f_.variant()) + "-ddp"; }
+  std::string name() const override { return variantName(f_.variant()) + (constrained_ ? "-al-ddp" : "-ddp"); }
   const FddpSolver& solver() const { return solver_; }
   const DdpResult& lastResult() const { return result_; }
+  /// The constrained DDP's multipliers of running node k (N: the terminal node) and penalties, as left by
+  /// the last update (after its final multiplier update).
+  const NodeMultipliers& multipliers(int k) const { return multipliers_[k]; }
+  const AlPenalty& penalty() const { return rho_; }
 
  private:
   void build(const MpcInput& input, const GaitSchedule& gait);
   void guess();
   void store();
+  DdpResult solveConstrained(bool cold, std::chrono::steady_clock::time_point start);
+  // the rows' violation |max(g, −λ/ρ)| by family and (update) λ ← min(cap, max(0, λ + ρ g));
+  // `…Violated`: a row has g > tolerance; `…BelowCap`: such a row's updated multiplier is below its cap
+  struct Violation {
+    double friction = 0.0, kinematic = 0.0;
+    bool kinematicViolated = false, kinematicBelowCap = false, frictionBelowCap = false;
+  };
+  Violation violation(bool update);
 
   const CentroidalFormulation& f_;
   DdpSettings settings_;
@@ -97,6 +115,17 @@ class DdpMpc final : public CentroidalMpc {
   bool hasPrevious_ = false;
   DdpResult result_;
   MpcSolution solution_;
+  // the constrained DDP
+  bool constrained_ = false;
+  AlDdpSettings al_;
+  SolveClock clock_ = SolveClock::Model;
+  std::vector<NodeMultipliers> multipliers_, prevMultipliers_;  // running nodes 0..N−1, terminal N
+  std::vector<MatrixUX> prevK_, prevStepK_, gains_;  // feedback gains by time (running, step nodes); by sequence position
+  AlPenalty rho_;
+  AlPenalty lastViolation_;  // of the last outer iteration (carried across updates)
+  struct {
+    bool friction = false, kinematic = false;
+  } grew_;  // ρ grew in this update
 };
 
 /// The largest violation of the friction pyramid and f_z bounds by the forces of a solution (N), and of

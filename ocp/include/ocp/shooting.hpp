@@ -6,11 +6,16 @@
 namespace ocp {
 
 /// A running node: dynamics eq. 16; cost ℓ_x + ℓ_f + ℓ_r + the penalties ℓ_K (friction pyramid and
-/// f_z bounds) and ℓ_kin (kinematic limit).
+/// f_z bounds) and ℓ_kin (kinematic limit), or, with multipliers set (the constrained DDP), the same
+/// rows' augmented-Lagrangian terms ψ in place of the penalties.
 class CentroidalRunningModel final : public ActionModel {
  public:
   explicit CentroidalRunningModel(const CentroidalFormulation& f) : f_(f) {}
   void setNode(const NodeSpec& node) { node_ = node; }
+  /// The multipliers, penalties and caps of the augmented terms (pointers kept, not owned); nullptr: penalties.
+  void setMultipliers(const NodeMultipliers* m, const AlPenalty* rho, const AlPenalty* cap) {
+    multipliers_ = m, rho_ = rho, cap_ = cap;
+  }
   const NodeSpec& node() const { return node_; }
   int nx() const override { return f_.nx(); }
   int nu() const override { return node_.nu(); }
@@ -24,13 +29,18 @@ class CentroidalRunningModel final : public ActionModel {
  private:
   const CentroidalFormulation& f_;
   NodeSpec node_;
+  const NodeMultipliers* multipliers_ = nullptr;
+  const AlPenalty *rho_ = nullptr, *cap_ = nullptr;
 };
 
-/// The terminal node: ℓ_x + ℓ_kin + ℓ_r at the node spec of node N (no control).
+/// The terminal node: ℓ_x + ℓ_kin (or its augmented term) + ℓ_r at the node spec of node N (no control).
 class CentroidalTerminalModel final : public ActionModel {
  public:
   explicit CentroidalTerminalModel(const CentroidalFormulation& f) : f_(f) {}
   void setNode(const NodeSpec& node) { node_ = node; }
+  void setMultipliers(const NodeMultipliers* m, const AlPenalty* rho, const AlPenalty* cap) {
+    multipliers_ = m, rho_ = rho, cap_ = cap;
+  }
   int nx() const override { return f_.nx(); }
   int nu() const override { return 0; }
   void calc(ActionData& d, const Eigen::Ref<const StateVector>& x, const Eigen::Ref<const ControlVector>& u) const override;
@@ -39,6 +49,8 @@ class CentroidalTerminalModel final : public ActionModel {
  private:
   const CentroidalFormulation& f_;
   NodeSpec node_;
+  const NodeMultipliers* multipliers_ = nullptr;
+  const AlPenalty *rho_ = nullptr, *cap_ = nullptr;
 };
 
 /// A step node of the footstep variant (eq. 17): r⁺ = r + Δr for the feet touching down; no cost.

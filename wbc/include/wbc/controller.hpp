@@ -73,8 +73,9 @@ struct FaultConfig {
   }
 };
 
-/// The primary MPC's solver: our DDP on the penalty form, or Ipopt with hard constraints.
-enum class Solver { Ddp, Ipopt };
+/// The primary MPC's solver: our DDP on the penalty form, Ipopt with hard constraints, or our
+/// constrained (augmented-Lagrangian) DDP on the same constraints.
+enum class Solver { Ddp, Ipopt, AlDdp };
 /// Where the MPC is solved: within the control tick that requests it, or in its own thread.
 enum class MpcMode { Sync, Thread };
 /// Where an Ipopt primary starts: the DDP fallback's plan of the same update, or its own previous one.
@@ -86,7 +87,7 @@ enum class MpcState { Base, Com };
 /// choices are enums, read and written by name (robot::config::EnumNames below).
 struct ControllerConfig {
   ocp::Variant variant = ocp::Variant::Footsteps;  ///< linear | nonlinear | footsteps
-  Solver solver = Solver::Ddp;                     ///< ddp | ipopt
+  Solver solver = Solver::Ddp;                     ///< ddp | ipopt | al-ddp
   /// sync: solved within the control tick that requests it | thread: in its own thread, the plan taken up
   /// when it is ready (model timing: at the tick its modelled compute time ends)
   MpcMode mpcMode = MpcMode::Sync;
@@ -94,7 +95,7 @@ struct ControllerConfig {
   /// iterations, deadlines as iteration budgets; the run is deterministic under any load) | "wall"
   /// (real-time runs: measured time, wall-clock deadlines)
   ocp::SolveClock timing = ocp::SolveClock::Model;
-  bool fallback = true;               ///< Ipopt → DDP → shifted plan → damping; off: the primary alone
+  bool fallback = true;               ///< Ipopt or al-ddp → DDP → shifted plan → damping; off: the primary alone
   double mpcBudget = 0.02;            ///< s (on the timing clock): a slower primary solve is late and rejected
   /// Where an Ipopt primary starts: "ddp" (the fallback's DDP plan of the same update, solved first,
   /// when it is ok and meets every hard constraint: ocp::IpoptMpc::seed; else, and with the fallback
@@ -114,6 +115,7 @@ struct ControllerConfig {
   ocp::OcpConfig ocp;
   ocp::DdpSettings ddp;
   ocp::IpoptSettings ipopt;
+  ocp::AlDdpSettings alDdp;
   robot::EstimatorConfig estimator;
 
   template <class V>
@@ -138,6 +140,7 @@ struct ControllerConfig {
     v("ocp", ocp);
     v("ddp", ddp);
     v("ipopt", ipopt);
+    v("al_ddp", alDdp);
     v("estimator", estimator);
   }
   void validate() const;
@@ -248,7 +251,8 @@ class Controller {
 
 template <>
 struct robot::config::EnumNames<wbc::Solver> {
-  static constexpr std::pair<wbc::Solver, const char*> table[] = {{wbc::Solver::Ddp, "ddp"}, {wbc::Solver::Ipopt, "ipopt"}};
+  static constexpr std::pair<wbc::Solver, const char*> table[] = {
+      {wbc::Solver::Ddp, "ddp"}, {wbc::Solver::Ipopt, "ipopt"}, {wbc::Solver::AlDdp, "al-ddp"}};
 };
 template <>
 struct robot::config::EnumNames<wbc::MpcMode> {

@@ -300,6 +300,14 @@ void validateAll(T& value) {
 
 }  // namespace detail
 
+/// Validates a config struct built in code as the loader does: nested structs first, an error naming
+/// the key path (e.g. 'penalty_init.friction').
+template <class T>
+void validate(const T& value) {
+  T copy = value;  // (fields() is not const)
+  detail::validateAll(copy);
+}
+
 /// Reads `node` into `value` (see the top of this file); `source` names the origin in errors.
 template <class T>
 void fromYaml(const YAML::Node& node, T& value, const std::string& source) {
