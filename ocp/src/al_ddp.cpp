@@ -34,7 +34,7 @@ struct Row {
 DdpMpc::Violation DdpMpc::violation(bool update) {
   const std::vector<StateVector>& xs = solver_.xs();
   const std::vector<ControlVector>& us = solver_.us();
-  Row friction{al_.multiplierMax.friction, rho_.friction, al_.violationTolerance, update};  // (the caps: the terms')
+  Row friction{al_.multiplierMax.friction, rho_.friction, al_.violationTolerance, update};
   Row kinematic{al_.multiplierMax.kinematic, rho_.kinematic, al_.violationTolerance, update};
   std::array<Eigen::Matrix<double, 6, 1>, kFeet> gf;
   Eigen::Vector4d gk;

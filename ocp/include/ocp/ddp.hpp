@@ -104,9 +104,10 @@ struct AlPenalty {
 /// stationary (Σ‖Q_u‖² ≤ stationarity_tolerance, gaps closed) and every row meets
 /// |max(g, −λ/ρ)| ≤ violation_tolerance (feasibility and complementarity). The caps λ_max make an
 /// unreachable row an exact ℓ1 penalty of weight λ_max, the way Ipopt's elastic slacks do: the plan is
-/// then the least-violating one (status "least-violation"). Multipliers and penalties are warm-started
-/// across MPC updates, shifted one node like the states (ρ decays by one growth factor per update,
-/// not below ρ_init). The line search, regularisation and gap tolerance are the FDDP's (DdpSettings).
+/// then the least-violating one (status "least-violation"). Multipliers, penalties and feedback gains
+/// are warm-started across MPC updates, shifted one node like the states (ρ decays by one growth factor
+/// per update in a family where it did not grow, not below ρ_init). The line search, regularisation and
+/// gap tolerance are the FDDP's (DdpSettings).
 struct AlDdpSettings {
   /// Iterations per warm update, all outer iterations together. An iteration is one FDDP backward pass
   /// with its derivatives and line search (a step, the test that stops a solve, or a retry at a
