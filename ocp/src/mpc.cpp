@@ -66,6 +66,8 @@ DdpMpc::DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& sett
   multipliers_[0].kinematicRows = false;  // node 0's state is x0
   prevK_.resize(N_ + 1);
   prevStepK_.resize(N_ + 1);
+  prevContacts_.resize(N_ + 1);
+  prevTouchdown_.resize(N_ + 1);
   gains_.resize(2 * N_ + 1);
   rho_ = al_.penaltyInit;
   for (int k = 0; k < N_; ++k) running_[k].setMultipliers(&multipliers_[k], &rho_, &al_.multiplierMax);
@@ -145,10 +147,11 @@ void DdpMpc::guess() {
       const bool sameShape = shifted && k + 1 < N_ && prevU_[k + 1].size() == running_[k].nu();
       us[runningPos_[k]] = sameShape ? prevU_[k + 1] : defaultControl(k);
     }
-    if (constrained_) {  // the gains and multipliers by time, like the states
-      const bool shiftedGain = shifted && k + 1 < N_;
-      if (k < N_) gains_[runningPos_[k]] = shiftedGain ? prevK_[k + 1] : MatrixUX(0, 0);
-      if (stepPos_[k] >= 0) gains_[stepPos_[k]] = shifted && prevStep_[k + 1] ? prevStepK_[k + 1] : MatrixUX(0, 0);
+    if (constrained_) {  // the gains and multipliers by time, like the states, where the node's feet are the same
+      const bool sameFeet = shifted && k + 1 < N_ && prevContacts_[k + 1] == horizon_.nodes[k].contacts;
+      if (k < N_) gains_[runningPos_[k]] = sameFeet ? prevK_[k + 1] : MatrixUX(0, 0);
+      const bool sameStep = shifted && prevStep_[k + 1] && prevTouchdown_[k + 1] == horizon_.touchdown[k];
+      if (stepPos_[k] >= 0) gains_[stepPos_[k]] = sameStep ? prevStepK_[k + 1] : MatrixUX(0, 0);
       NodeMultipliers& lambda = multipliers_[k];
       const bool rows = lambda.kinematicRows;
       if (hasPrevious_) {
@@ -181,6 +184,8 @@ void DdpMpc::store() {
   if (constrained_) {
     prevMultipliers_ = multipliers_;  // (equal sizes: no allocation)
     for (int k = 0; k <= N_; ++k) {
+      prevContacts_[k] = horizon_.nodes[k].contacts;
+      prevTouchdown_[k] = horizon_.touchdown[k];
       if (k < N_) prevK_[k] = solver_.gains()[runningPos_[k]];
       if (stepPos_[k] >= 0) prevStepK_[k] = solver_.gains()[stepPos_[k]];
     }

@@ -35,10 +35,12 @@ TEST(NoMalloc, MpcUpdatesDoNotAllocate) {
 
 // The constrained DDP's updates, where the rows bind (accelerating to 1 m/s: the kinematic limit and
 // the pyramid) and its multipliers, penalties and gains shift with the states.
+// Both clocks: the wall clock's deadline checks included.
 TEST(NoMalloc, ConstrainedDdpUpdatesDoNotAllocate) {
-  for (Variant v : {Variant::Linear, Variant::Nonlinear, Variant::Footsteps}) {
+  for (auto [v, clock] : {std::pair{Variant::Linear, SolveClock::Model}, std::pair{Variant::Nonlinear, SolveClock::Model},
+                          std::pair{Variant::Footsteps, SolveClock::Model}, std::pair{Variant::Footsteps, SolveClock::Wall}}) {
     const CentroidalFormulation f(OcpConfig{}, soloConstants(), v);
-    DdpMpc mpc(f, DdpSettings{}, AlDdpSettings{});
+    DdpMpc mpc(f, DdpSettings{}, AlDdpSettings{}, clock);
     GaitSchedule gait(GaitType::Trot);
     MpcInput in;
     in.height = soloComHeight();

@@ -121,6 +121,7 @@ class DdpMpc final : public CentroidalMpc {
   SolveClock clock_ = SolveClock::Model;
   std::vector<NodeMultipliers> multipliers_, prevMultipliers_;  // running nodes 0..N−1, terminal N
   std::vector<MatrixUX> prevK_, prevStepK_, gains_;  // feedback gains by time (running, step nodes); by sequence position
+  std::vector<Contacts> prevContacts_, prevTouchdown_;  // the feet of the previous update's nodes, by time
   AlPenalty rho_;
   AlPenalty lastViolation_;  // of the last outer iteration (carried across updates)
   struct {
