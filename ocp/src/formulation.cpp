@@ -12,19 +12,13 @@ using robot::skew;
 
 // (the names are the config's: robot::config::EnumNames in ocp/config.hpp)
 Variant parseVariant(const std::string& name) {
-  try {
-    return robot::config::fromName<Variant>(name, "variant");
-  } catch (const robot::config::ConfigError&) {
-    throw std::invalid_argument("unknown MPC variant '" + name + "' (known: " + robot::config::names<Variant>() + ")");
-  }
+  if (const auto v = robot::config::findName<Variant>(name)) return *v;
+  throw std::invalid_argument("unknown MPC variant '" + name + "' (known: " + robot::config::names<Variant>() + ")");
 }
 
 SolveClock parseSolveClock(const std::string& name) {
-  try {
-    return robot::config::fromName<SolveClock>(name, "timing");
-  } catch (const robot::config::ConfigError&) {
-    throw std::invalid_argument("unknown solve clock '" + name + "' (known: " + robot::config::names<SolveClock>() + ")");
-  }
+  if (const auto c = robot::config::findName<SolveClock>(name)) return *c;
+  throw std::invalid_argument("unknown solve clock '" + name + "' (known: " + robot::config::names<SolveClock>() + ")");
 }
 
 std::string variantName(Variant v) { return robot::config::name(v); }

@@ -36,6 +36,17 @@ struct Outer {
   void validate() const { inner.validate(); }
 };
 
+enum class Colour { Red, Green };
+
+}  // namespace
+
+template <>
+struct robot::config::EnumNames<Colour> {
+  static constexpr std::pair<Colour, const char*> table[] = {{Colour::Red, "red"}, {Colour::Green, "green"}};
+};
+
+namespace {
+
 std::string error(const std::string& yaml) {
   try {
     config::parse<Outer>(yaml, "test.yaml");
@@ -82,3 +93,24 @@ TEST(Config, SavedConfigLoadsBackIdentically) {
 }
 
 }  // namespace
+
+TEST(Config, EnumNamesAreLookedUpWithoutThrowingAndRefusedNamingTheKey) {
+  EXPECT_EQ(config::findName<Colour>("green"), Colour::Green);
+  EXPECT_EQ(config::findName<Colour>("blue"), std::nullopt);
+  EXPECT_EQ(config::fromName<Colour>("red", "colour"), Colour::Red);
+  try {
+    (void)config::fromName<Colour>("blue", "colour");
+    ADD_FAILURE() << "accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "key 'colour' = blue: must be 'red' or 'green'");
+  }
+  Outer out;
+  EXPECT_NO_THROW(config::validate(out));
+  out.inner.gain = -1.0;
+  try {
+    config::validate(out);
+    ADD_FAILURE() << "accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("inner.gain"), std::string::npos) << e.what();
+  }
+}

@@ -150,11 +150,8 @@ class CommandLine {
 /// The enum value named `text` for a command-line option, else a UsageError naming the option and the names.
 template <class E>
 E choice(const std::string& option, const std::string& text) {
-  try {
-    return config::fromName<E>(text, option);
-  } catch (const config::ConfigError&) {
-    throw UsageError(option + " '" + text + "': must be " + config::names<E>());
-  }
+  if (const std::optional<E> e = config::findName<E>(text)) return *e;
+  throw UsageError(option + " '" + text + "': must be " + config::names<E>());
 }
 
 /// A tool's main: parses, runs `body` (its return is the exit status) and maps errors to exit statuses

@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -92,12 +93,19 @@ std::string names() {
   return list;
 }
 
-/// The enum value named `text`; a ConfigError naming `key`, the value and the names otherwise.
+/// The enum value named `text`, if one is.
 template <class E>
-E fromName(const std::string& text, const std::string& key) {
+std::optional<E> findName(const std::string& text) {
   for (const auto& [e, candidate] : EnumNames<E>::table) {
     if (text == candidate) return e;
   }
+  return std::nullopt;
+}
+
+/// The enum value named `text`; a ConfigError naming `key`, the value and the names otherwise.
+template <class E>
+E fromName(const std::string& text, const std::string& key) {
+  if (const std::optional<E> e = findName<E>(text)) return *e;
   throw ConfigError("key '" + key + "' = " + text + ": must be " + names<E>());
 }
 
