@@ -31,6 +31,18 @@ struct Recording {
   std::vector<MpcInput> inputs;  // update k runs at gait phase k mod 24
 };
 
+// Every MPC input of `updates` updates in closed loop on the CVODE plant with v* = reference(k).
+Recording record(CentroidalMpc& mpc, const CentroidalFormulation& f, int updates,
+                 const std::function<Twist2d(int)>& reference) {
+  Recording rec;
+  testing_support::runOnCentroidalPlant(mpc, f, constants(), constants().comHeight, updates, reference,
+                                        [&](const testing_support::LoopStep& step) {
+                                          rec.inputs.push_back(step.input);
+                                          return true;
+                                        });
+  return rec;
+}
+
 // The forward scenario in closed loop with the DDP MPC (or the Ipopt one); returns every MPC input.
 Recording record(Variant variant, int horizon, bool ipopt = false) {
   OcpConfig config;
@@ -38,23 +50,15 @@ Recording record(Variant variant, int horizon, bool ipopt = false) {
   const CentroidalFormulation f(config, constants(), variant);
   IpoptSettings is;
   is.deadline = 0.0;
-  std::unique_ptr<CentroidalMpc> owner;
+  std::unique_ptr<CentroidalMpc> mpc;
   if (ipopt) {
-    owner = std::make_unique<IpoptMpc>(f, is);
+    mpc = std::make_unique<IpoptMpc>(f, is);
   } else {
-    owner = std::make_unique<DdpMpc>(f, DdpSettings{});
+    mpc = std::make_unique<DdpMpc>(f, DdpSettings{});
   }
-  CentroidalMpc& mpc = *owner;
   const VelocityProfile profile = VelocityProfile::named("forward");
-  Recording rec;
-  testing_support::runOnCentroidalPlant(
-      mpc, f, constants(), constants().comHeight,
-      static_cast<int>(std::lround(profile.duration() / config.dt)), [&](int k) { return profile.at(k * config.dt); },
-      [&](const testing_support::LoopStep& step) {
-        rec.inputs.push_back(step.input);
-        return true;
-      });
-  return rec;
+  return record(*mpc, f, static_cast<int>(std::lround(profile.duration() / config.dt)),
+                [&](int k) { return profile.at(k * config.dt); });
 }
 
 // Per-update statistics of replaying a recording through an MPC, one benchmark iteration per replay.
@@ -141,24 +145,12 @@ BENCHMARK(BM_DdpIteration)
 // settings). Counters: per-update median and p99 (ms), iterations, µs per iteration, the largest and
 // median violation of the plans (friction N, kinematic m²). (At 1 m/s Ipopt's plans of the footstep MPC
 // have active kinematic rows and, accelerating, active pyramid rows: al_ddp_test.)
-Recording bindingRecording(Variant variant) {
-  const CentroidalFormulation f(OcpConfig{}, constants(), variant);
-  DdpMpc mpc(f, DdpSettings{});
-  Recording rec;
-  testing_support::runOnCentroidalPlant(
-      mpc, f, constants(), constants().comHeight, 500, [](int k) { return Twist2d{std::min(1.0, 0.04 * k), 0.0, 0.0}; },
-      [&](const testing_support::LoopStep& step) {
-        rec.inputs.push_back(step.input);
-        return true;
-      });
-  return rec;
-}
-
 void BM_ConstraintHandling(benchmark::State& st) {
   const Variant variant = static_cast<Variant>(st.range(0));
   const int solver = static_cast<int>(st.range(1));
-  const Recording rec = bindingRecording(variant);
   const CentroidalFormulation f(OcpConfig{}, constants(), variant);
+  DdpMpc recorder(f, DdpSettings{});
+  const Recording rec = record(recorder, f, 500, testing_support::rampToOneMetrePerSecond);
   std::unique_ptr<CentroidalMpc> mpc;
   if (solver == 0) mpc = std::make_unique<DdpMpc>(f, DdpSettings{});
   if (solver == 1) mpc = std::make_unique<IpoptMpc>(f, IpoptSettings{});

@@ -397,14 +397,15 @@ double CentroidalFormulation::kinematicAugmented(const NodeSpec& node, const Eig
                                                  MatrixXX* Hxx) const {
   if (!m.kinematicRows) return 0.0;
   double value = 0.0;
+  const bool derivatives = gx || Hxx;
   StateVector grad(nx());
   for (int i = 0; i < kFeet; ++i) {
     if (!node.contacts[i]) continue;
-    const RowTerm t = rowTerm(kinematic(node, i, x, 1.0, nullptr, nullptr), m.kinematic[i], rho, cap);
+    if (derivatives) grad.setZero();
+    const double g = kinematic(node, i, x, 1.0, derivatives ? &grad : nullptr, nullptr);  // g, ∇g
+    const RowTerm t = rowTerm(g, m.kinematic[i], rho, cap);
     value += t.value;
-    if ((!gx && !Hxx) || t.slope <= 0.0) continue;
-    grad.setZero();
-    kinematic(node, i, x, 1.0, &grad, nullptr);  // ∇g
+    if (!derivatives || t.slope <= 0.0) continue;
     if (gx) *gx += t.slope * grad;
     if (Hxx) {
       kinematic(node, i, x, t.slope, nullptr, Hxx);  // ψ' ∇²g

@@ -5,9 +5,7 @@
 namespace ocp {
 
 GaitType parseGait(const std::string& name) {
-  for (const auto& [gait, candidate] : robot::config::EnumNames<GaitType>::table) {
-    if (name == candidate) return gait;
-  }
+  if (const auto gait = robot::config::findName<GaitType>(name)) return *gait;
   const std::string known = robot::config::names<GaitType>();
   if (name == "pace" || name == "bound") {
     throw std::invalid_argument("gait '" + name + "' is not offered: with this MPC and WBC the robot falls within a second "

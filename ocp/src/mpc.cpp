@@ -62,8 +62,7 @@ DdpMpc::DdpMpc(const CentroidalFormulation& formulation, const DdpSettings& sett
   clock_ = clock;
   multipliers_.resize(N_ + 1);
   prevMultipliers_.resize(N_ + 1);
-  for (NodeMultipliers& m : multipliers_) m.setZero();
-  multipliers_[0].kinematicRows = false;  // node 0's state is x0
+  for (NodeMultipliers& m : multipliers_) m.setZero();  // (guess() sets them each update)
   prevK_.resize(N_ + 1);
   prevStepK_.resize(N_ + 1);
   prevContacts_.resize(N_ + 1);
@@ -153,13 +152,12 @@ void DdpMpc::guess() {
       const bool sameStep = shifted && prevStep_[k + 1] && prevTouchdown_[k + 1] == horizon_.touchdown[k];
       if (stepPos_[k] >= 0) gains_[stepPos_[k]] = sameStep ? prevStepK_[k + 1] : MatrixUX(0, 0);
       NodeMultipliers& lambda = multipliers_[k];
-      const bool rows = lambda.kinematicRows;
       if (hasPrevious_) {
         lambda = prevMultipliers_[std::min(k + 1, N_)];
       } else {
         lambda.setZero();
       }
-      lambda.kinematicRows = rows;
+      lambda.kinematicRows = k > 0;  // node 0's state is x0: its rows are constants
       for (int i = 0; i < kFeet; ++i) {
         if (horizon_.nodes[k].contacts[i]) continue;
         lambda.friction[i].setZero();

@@ -39,72 +39,69 @@ WalkSummary walk(const WalkConfig& config, const std::string& name) {
 
 }  // namespace
 
-// scenario × variant × solver: the whole scenario (forward to 0.8 m/s, the S-curve at ±0.8 rad/s)
-class SixMpcs : public ::testing::TestWithParam<std::tuple<std::string, std::string, std::string>> {};
+namespace {
 
-TEST_P(SixMpcs, WalkTheScenarioWithoutFalling) {
-  const auto& [scenario, variant, solver] = GetParam();
+// The whole scenario (forward to 0.8 m/s, the S-curve at ±0.8 rad/s) walked with `solver` in `mode`.
+void expectTheScenarioWalked(const std::string& scenario, const std::string& variant, const std::string& solver,
+                             const std::string& mode) {
   WalkConfig config;
   config.scenario = scenario;
   config.controller.variant = robot::config::fromName<ocp::Variant>(variant, "variant");
   config.controller.solver = robot::config::fromName<wbc::Solver>(solver, "solver");
-  const WalkSummary s = walk(config, scenario + "-" + variant + "-" + solver);
+  config.controller.mpcMode = robot::config::fromName<wbc::MpcMode>(mode, "mpc_mode");
+  const WalkSummary s = walk(config, scenario + "-" + variant + "-" + solver + (mode == "sync" ? "" : "-" + mode));
   EXPECT_FALSE(s.fell) << s.dampingReason;
   EXPECT_NEAR(s.walkedSeconds, config.profile().duration(), 1e-6);
   EXPECT_GT(s.minHeight, 0.18);
   EXPECT_LT(s.rmsForward, 0.1);
   EXPECT_EQ(s.stats.qpFailures, 0);
-  if (solver == "ipopt") {
-    // Ipopt planned (nearly) every update, its plans satisfied the hard constraints, DDP covered the rest
+  if (solver != "ddp") {
+    // the constrained primary planned (nearly) every update; the penalty DDP covered the rest
     EXPECT_LT(s.stats.primaryFailures, s.stats.mpcUpdates / 10);
     EXPECT_EQ(s.stats.primaryFailures, s.stats.ddpFallbacks + s.stats.shiftedFallbacks);
-    EXPECT_LT(s.plannedFrictionViolation, 1e-3);  // DDP fallback plans included
+  }
+  if (solver == "ipopt") {
+    EXPECT_LT(s.plannedFrictionViolation, 1e-3);  // its plans hold the cone; DDP fallback plans included
   }
 }
 
+using WalkCase = std::tuple<std::string, std::string, std::string>;
+std::string walkCaseName(const ::testing::TestParamInfo<WalkCase>& p) {
+  std::string n = std::get<0>(p.param) + "_" + std::get<1>(p.param) + "_" + std::get<2>(p.param);
+  for (char& c : n) c = c == '-' ? '_' : c;
+  return n;
+}
+
+}  // namespace
+
+// scenario × variant × solver, the MPC in sync
+class SixMpcs : public ::testing::TestWithParam<WalkCase> {};
+
+TEST_P(SixMpcs, WalkTheScenarioWithoutFalling) {
+  const auto& [scenario, variant, solver] = GetParam();
+  expectTheScenarioWalked(scenario, variant, solver, "sync");
+}
+
+INSTANTIATE_TEST_SUITE_P(ClosedLoop, SixMpcs,
+                         ::testing::Combine(::testing::Values("forward", "s-curve"),
+                                            ::testing::Values("linear", "nonlinear", "footsteps"),
+                                            ::testing::Values("ddp", "ipopt")),
+                         walkCaseName);
+
 // The constrained DDP as the primary (its fallback: the penalty DDP), in both MPC modes: scenario ×
 // variant × mode, the 12 reproduction walks of the other solvers.
-class ConstrainedDdpWalks : public ::testing::TestWithParam<std::tuple<std::string, std::string, std::string>> {};
+class ConstrainedDdpWalks : public ::testing::TestWithParam<WalkCase> {};
 
 TEST_P(ConstrainedDdpWalks, WalkTheScenarioWithoutFalling) {
   const auto& [scenario, variant, mode] = GetParam();
-  WalkConfig config;
-  config.scenario = scenario;
-  config.controller.variant = robot::config::fromName<ocp::Variant>(variant, "variant");
-  config.controller.solver = wbc::Solver::AlDdp;
-  config.controller.mpcMode = robot::config::fromName<wbc::MpcMode>(mode, "mpc_mode");
-  const WalkSummary s = walk(config, scenario + "-" + variant + "-al-ddp-" + mode);
-  EXPECT_FALSE(s.fell) << s.dampingReason;
-  EXPECT_NEAR(s.walkedSeconds, config.profile().duration(), 1e-6);
-  EXPECT_GT(s.minHeight, 0.18);
-  EXPECT_LT(s.rmsForward, 0.1);
-  EXPECT_EQ(s.stats.qpFailures, 0);
-  // it planned (nearly) every update itself; the penalty DDP covered the rest
-  EXPECT_LT(s.stats.primaryFailures, s.stats.mpcUpdates / 10);
-  EXPECT_EQ(s.stats.primaryFailures, s.stats.ddpFallbacks + s.stats.shiftedFallbacks);
+  expectTheScenarioWalked(scenario, variant, "al-ddp", mode);
 }
 
 INSTANTIATE_TEST_SUITE_P(ClosedLoop, ConstrainedDdpWalks,
                          ::testing::Combine(::testing::Values("forward", "s-curve"),
                                             ::testing::Values("linear", "nonlinear", "footsteps"),
                                             ::testing::Values("sync", "thread")),
-                         [](const auto& p) {
-                           std::string n = std::get<0>(p.param) + "_" + std::get<1>(p.param) + "_" +
-                                           std::get<2>(p.param);
-                           for (char& c : n) c = c == '-' ? '_' : c;
-                           return n;
-                         });
-
-INSTANTIATE_TEST_SUITE_P(ClosedLoop, SixMpcs,
-                         ::testing::Combine(::testing::Values("forward", "s-curve"),
-                                            ::testing::Values("linear", "nonlinear", "footsteps"),
-                                            ::testing::Values("ddp", "ipopt")),
-                         [](const auto& p) {
-                           std::string n = std::get<0>(p.param) + "_" + std::get<1>(p.param) + "_" +
-                                           std::get<2>(p.param);
-                           for (char& c : n) c = c == '-' ? '_' : c;
-                           return n;
-                         });
+                         walkCaseName);
 
 TEST(ClosedLoop, TheCompensationTermHalvesTheForwardOscillation) {
   // the paper's Fig. 4 with its MPC state (mpc_state: base) and Solo-12's sensor noise: f_comp divides

@@ -206,39 +206,31 @@ TEST(AlDdp, AnUnreachableLimitGivesTheLeastViolatingPlanAndSaysSo) {
   EXPECT_EQ(capped, s.multiplierMax.kinematic);
 }
 
-int receding(CentroidalMpc& mpc, const CentroidalFormulation& f, int updates, double* violation = nullptr) {
-  int total = 0;
-  testing_support::runOnCentroidalPlant(
-      mpc, f, soloConstants(), soloComHeight(), updates, [](int k) { return Twist2d{std::min(1.0, 0.04 * k), 0.0, 0.0}; },
-      [&](const testing_support::LoopStep& step) {
-        EXPECT_TRUE(step.solution.ok) << mpc.name() << " update " << step.k << ": " << step.solution.status;
-        total += step.solution.iterations;
-        if (violation) {
-          *violation = std::max({*violation, frictionViolation(f, step.solution), kinematicViolation(f, step.solution)});
-        }
-        return true;
-      });
-  return total;
-}
-
 TEST(AlDdp, WarmStartsNeedFewerIterations) {
   // Accelerating to 1 m/s on the CVODE plant, where the kinematic limit binds: the warm start (states,
   // forces, gains, multipliers and penalties shifted) against a cold start at every update (both
   // converge fully).
   const CentroidalFormulation f(OcpConfig{}, soloConstants(), Variant::Footsteps);
-  DdpMpc warm(f, DdpSettings{}, tight());
-  AlDdpSettings coldSettings = tight();
-  int cold = 0;
-  DdpMpc coldMpc(f, DdpSettings{}, coldSettings);
-  double vw = 0.0;
-  const int w = receding(warm, f, 60, &vw);
-  testing_support::runOnCentroidalPlant(
-      coldMpc, f, soloConstants(), soloComHeight(), 60, [](int k) { return Twist2d{std::min(1.0, 0.04 * k), 0.0, 0.0}; },
-      [&](const testing_support::LoopStep& step) {
-        cold += step.solution.iterations;
-        coldMpc.reset();
-        return true;
-      });
+  // the iterations of 60 updates, and their largest violation
+  auto run = [&](bool coldEachUpdate) {
+    DdpMpc mpc(f, DdpSettings{}, tight());
+    int total = 0;
+    double violation = 0.0;
+    testing_support::runOnCentroidalPlant(
+        mpc, f, soloConstants(), soloComHeight(), 60, testing_support::rampToOneMetrePerSecond,
+        [&](const testing_support::LoopStep& step) {
+          if (!coldEachUpdate) {
+            EXPECT_TRUE(step.solution.ok) << "update " << step.k << ": " << step.solution.status;
+          }
+          total += step.solution.iterations;
+          violation = std::max({violation, frictionViolation(f, step.solution), kinematicViolation(f, step.solution)});
+          if (coldEachUpdate) mpc.reset();
+          return true;
+        });
+    return std::pair{total, violation};
+  };
+  const auto [w, vw] = run(false);
+  const int cold = run(true).first;
   std::printf("60 updates to 1 m/s: %d iterations warm-started (largest violation %.1e), %d from scratch\n", w, vw, cold);
   EXPECT_LT(w, cold * 3 / 4);
   EXPECT_LE(vw, 1e-7);
@@ -267,7 +259,7 @@ TEST(AlDdp, WithinItsBudgetItPlansEveryUpdateAndReportsItsViolation) {
       DdpMpc& mpc = which == 0 ? constrained : penalty;
       Run& run = runs[which];
       testing_support::runOnCentroidalPlant(
-          mpc, f, soloConstants(), soloComHeight(), 100, [](int k) { return Twist2d{std::min(1.0, 0.04 * k), 0.0, 0.0}; },
+          mpc, f, soloConstants(), soloComHeight(), 100, testing_support::rampToOneMetrePerSecond,
           [&](const testing_support::LoopStep& step) {
             EXPECT_TRUE(step.solution.ok) << mpc.name() << " " << step.k << ": " << step.solution.status;
             if (step.k > 0) run.worst = std::max(run.worst, step.solution.iterations);

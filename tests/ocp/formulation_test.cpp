@@ -38,6 +38,27 @@ Case randomCase(const CentroidalFormulation& f, unsigned seed, Contacts contacts
   return c;
 }
 
+// A term's gradient and Hessian, as it ADDS them into the buffers given, against central differences
+// of its value and of its gradient at v (and its value the same with and without them).
+template <class Vec, class Mat, class Term>
+void expectDerivativesMatch(const Term& term, const Vec& v) {
+  const int n = static_cast<int>(v.size());
+  Vec g = Vec::Zero(n);
+  Mat H = Mat::Zero(n, n);
+  EXPECT_DOUBLE_EQ(term(v, &g, &H), term(v, nullptr, nullptr));
+  const Eigen::MatrixXd numG =
+      centralJacobianOf([&](const Eigen::VectorXd& p) { return Eigen::VectorXd::Constant(1, term(p, nullptr, nullptr)); }, v);
+  const Eigen::MatrixXd numH = centralJacobianOf(
+      [&](const Eigen::VectorXd& p) {
+        Vec gp = Vec::Zero(n);
+        term(p, &gp, nullptr);
+        return Eigen::VectorXd(gp);
+      },
+      v);
+  EXPECT_NEAR((numG.transpose() - Eigen::VectorXd(g)).norm(), 0.0, 1e-7 * (1.0 + g.norm()));
+  EXPECT_NEAR((numH - Eigen::MatrixXd(H)).norm(), 0.0, 1e-6 * (1.0 + H.norm())) << numH << "\n\n" << H;
+}
+
 class FormulationTest : public ::testing::TestWithParam<Variant> {
  protected:
   CentroidalFormulation f{OcpConfig{}, soloConstants(), GetParam()};
@@ -132,7 +153,7 @@ TEST_P(FormulationTest, CostGradientsAndHessiansMatchFiniteDifferences) {
   unsigned seed = 10;
   for (const Contacts& contacts : kContactSets) {
     const Case c = randomCase(f, ++seed, contacts);
-    const int nx = f.nx(), nu = c.node.nu();
+    const int nx = f.nx();
     using Fn = std::function<double(const StateVector&, StateVector*, MatrixXX*)>;
     const Fn stateTerms[] = {
         [&](const StateVector& x, StateVector* g, MatrixXX* H) { return f.trackingCost(c.node, x, g, H); },
@@ -142,22 +163,7 @@ TEST_P(FormulationTest, CostGradientsAndHessiansMatchFiniteDifferences) {
           for (int i = 0; i < kFeet; ++i) sum += (1.0 + i) * f.kinematic(c.node, i, x, 1.0 + i, g, H);
           return sum;
         }};
-    for (const Fn& term : stateTerms) {
-      StateVector g = StateVector::Zero(nx);
-      MatrixXX H = MatrixXX::Zero(nx, nx);
-      term(c.x, &g, &H);
-      const Eigen::MatrixXd numG = centralJacobianOf(
-          [&](const Eigen::VectorXd& x) { return Eigen::VectorXd::Constant(1, term(x, nullptr, nullptr)); }, c.x);
-      const Eigen::MatrixXd numH = centralJacobianOf(
-          [&](const Eigen::VectorXd& x) {
-            StateVector gx = StateVector::Zero(nx);
-            term(x, &gx, nullptr);
-            return Eigen::VectorXd(gx);
-          },
-          c.x);
-      EXPECT_NEAR((numG.transpose() - Eigen::VectorXd(g)).norm(), 0.0, 1e-7 * (1.0 + g.norm()));
-      EXPECT_NEAR((numH - Eigen::MatrixXd(H)).norm(), 0.0, 1e-6 * (1.0 + H.norm())) << numH << "\n\n" << H;
-    }
+    for (const Fn& term : stateTerms) expectDerivativesMatch<StateVector, MatrixXX>(term, StateVector(c.x));
     // force regularisation and the penalties: gradients (the friction rows are linear: GN is exact)
     using Fu = std::function<double(const ControlVector&, ControlVector*, MatrixUU*)>;
     const Fu controlTerms[] = {
@@ -166,22 +172,7 @@ TEST_P(FormulationTest, CostGradientsAndHessiansMatchFiniteDifferences) {
     ControlVector uOut = c.u;  // the first stance foot pushed outside the pyramid and above f_max
     uOut[0] = 2.0 * std::abs(uOut[2]) + 3.0;
     uOut[2] = 30.0;
-    for (const Fu& term : controlTerms) {
-      ControlVector g = ControlVector::Zero(nu);
-      MatrixUU H = MatrixUU::Zero(nu, nu);
-      term(uOut, &g, &H);
-      const Eigen::MatrixXd numG = centralJacobianOf(
-          [&](const Eigen::VectorXd& u) { return Eigen::VectorXd::Constant(1, term(u, nullptr, nullptr)); }, uOut);
-      const Eigen::MatrixXd numH = centralJacobianOf(
-          [&](const Eigen::VectorXd& u) {
-            ControlVector gu = ControlVector::Zero(nu);
-            term(u, &gu, nullptr);
-            return Eigen::VectorXd(gu);
-          },
-          uOut);
-      EXPECT_NEAR((numG.transpose() - Eigen::VectorXd(g)).norm(), 0.0, 1e-7 * (1.0 + g.norm()));
-      EXPECT_NEAR((numH - Eigen::MatrixXd(H)).norm(), 0.0, 1e-6 * (1.0 + H.norm()));
-    }
+    for (const Fu& term : controlTerms) expectDerivativesMatch<ControlVector, MatrixUU>(term, uOut);
     EXPECT_GT(f.frictionPenalty(c.node, uOut, nullptr, nullptr), 0.0);  // the check above saw active rows
     // kinematic penalty, with the base lifted so that the limit is violated: the gradient (its Hessian
     // is Gauss–Newton by design)
@@ -205,7 +196,7 @@ TEST_P(FormulationTest, AugmentedLagrangianTermsMatchFiniteDifferences) {
   const double rhoF = 0.3, rhoK = 20.0, capF = 6.0, capK = 2.0;
   for (const Contacts& contacts : kContactSets) {
     Case c = randomCase(f, ++seed, contacts);
-    const int nx = f.nx(), nu = c.node.nu();
+    const int nu = c.node.nu();
     ControlVector u = c.u;
     u[0] = 2.0 * std::abs(u[2]) + 3.0;  // the first stance foot outside the pyramid
     StateVector x = c.x;
@@ -247,45 +238,17 @@ TEST_P(FormulationTest, AugmentedLagrangianTermsMatchFiniteDifferences) {
       classify(1, gk[i], m.kinematic[i], rhoK, capK);
     }
 
-    // friction: over u
-    ControlVector gu = ControlVector::Zero(nu);
-    MatrixUU Huu = MatrixUU::Zero(nu, nu);
-    const double psiF = f.frictionAugmented(c.node, u, m, rhoF, capF, &gu, &Huu);
-    EXPECT_DOUBLE_EQ(psiF, f.frictionAugmented(c.node, u, m, rhoF, capF, nullptr, nullptr));
-    const Eigen::MatrixXd numGu = centralJacobianOf(
-        [&](const Eigen::VectorXd& v) {
-          return Eigen::VectorXd::Constant(1, f.frictionAugmented(c.node, v, m, rhoF, capF, nullptr, nullptr));
+    // friction over u, kinematic over x
+    expectDerivativesMatch<ControlVector, MatrixUU>(
+        [&](const ControlVector& v, ControlVector* g, MatrixUU* H) {
+          return f.frictionAugmented(c.node, v, m, rhoF, capF, g, H);
         },
         u);
-    const Eigen::MatrixXd numHuu = centralJacobianOf(
-        [&](const Eigen::VectorXd& v) {
-          ControlVector g = ControlVector::Zero(nu);
-          f.frictionAugmented(c.node, v, m, rhoF, capF, &g, nullptr);
-          return Eigen::VectorXd(g);
-        },
-        u);
-    EXPECT_NEAR((numGu.transpose() - Eigen::VectorXd(gu)).norm(), 0.0, 1e-7 * (1.0 + gu.norm()));
-    EXPECT_NEAR((numHuu - Eigen::MatrixXd(Huu)).norm(), 0.0, 1e-6 * (1.0 + Huu.norm()));
-
-    // kinematic: over x
-    StateVector gx = StateVector::Zero(nx);
-    MatrixXX Hxx = MatrixXX::Zero(nx, nx);
-    const double psiK = f.kinematicAugmented(c.node, x, m, rhoK, capK, &gx, &Hxx);
-    EXPECT_DOUBLE_EQ(psiK, f.kinematicAugmented(c.node, x, m, rhoK, capK, nullptr, nullptr));
-    const Eigen::MatrixXd numGx = centralJacobianOf(
-        [&](const Eigen::VectorXd& v) {
-          return Eigen::VectorXd::Constant(1, f.kinematicAugmented(c.node, v, m, rhoK, capK, nullptr, nullptr));
+    expectDerivativesMatch<StateVector, MatrixXX>(
+        [&](const StateVector& v, StateVector* g, MatrixXX* H) {
+          return f.kinematicAugmented(c.node, v, m, rhoK, capK, g, H);
         },
         x);
-    const Eigen::MatrixXd numHxx = centralJacobianOf(
-        [&](const Eigen::VectorXd& v) {
-          StateVector g = StateVector::Zero(nx);
-          f.kinematicAugmented(c.node, v, m, rhoK, capK, &g, nullptr);
-          return Eigen::VectorXd(g);
-        },
-        x);
-    EXPECT_NEAR((numGx.transpose() - Eigen::VectorXd(gx)).norm(), 0.0, 1e-7 * (1.0 + gx.norm()));
-    EXPECT_NEAR((numHxx - Eigen::MatrixXd(Hxx)).norm(), 0.0, 1e-6 * (1.0 + Hxx.norm())) << numHxx << "\n\n" << Hxx;
 
     // λ = 0 and every row satisfied: ψ = 0, so the term adds nothing to the penalty-free problem
     NodeMultipliers none;

@@ -8,57 +8,56 @@
 
 using namespace ocp;
 
+namespace {
+
+// Allocations over 30 updates after the first (which sizes every buffer), v* = reference, the base
+// speeding up by `acceleration` m/s per update; the work done (iterations, or multiplier updates).
+struct Counted {
+  long allocations = 0;
+  int iterations = 0, outer = 0;
+};
+Counted countAllocations(DdpMpc& mpc, const CentroidalFormulation& f, const Twist2d& reference, double acceleration) {
+  GaitSchedule gait(GaitType::Trot);
+  MpcInput in;
+  in.height = soloComHeight();
+  in.x0[2] = in.height;
+  in.feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
+  in.reference = reference;
+  mpc.update(in, gait);  // sizes the buffers
+  Counted c;
+  for (int k = 0; k < 30; ++k) {
+    gait.roll();
+    in.x0[6] = acceleration * k;
+    testing_support::NoMallocScope guard;
+    c.iterations += mpc.update(in, gait).iterations;
+    c.allocations += guard.count();
+    c.outer += mpc.lastResult().outerIterations;
+  }
+  return c;
+}
+
+}  // namespace
+
 TEST(NoMalloc, MpcUpdatesDoNotAllocate) {
   for (Variant v : {Variant::Linear, Variant::Nonlinear, Variant::Footsteps}) {
     const CentroidalFormulation f(OcpConfig{}, soloConstants(), v);
     DdpMpc mpc(f, DdpSettings{});
-    GaitSchedule gait(GaitType::Trot);
-    MpcInput in;
-    in.height = soloComHeight();
-    in.x0[2] = in.height;
-    in.feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
-    in.reference = {0.3, 0.0, 0.1};
-    mpc.update(in, gait);  // sizes the buffers
-    long allocations = 0;
-    int iterations = 0;
-    for (int k = 0; k < 30; ++k) {
-      gait.roll();
-      in.x0[6] = 0.01 * k;
-      testing_support::NoMallocScope guard;
-      iterations += mpc.update(in, gait).iterations;
-      allocations += guard.count();
-    }
-    EXPECT_EQ(allocations, 0) << variantName(v);
-    EXPECT_GT(iterations, 0);  // the solver did work
+    const Counted c = countAllocations(mpc, f, {0.3, 0.0, 0.1}, 0.01);
+    EXPECT_EQ(c.allocations, 0) << variantName(v);
+    EXPECT_GT(c.iterations, 0);  // the solver did work
   }
 }
 
 // The constrained DDP's updates, where the rows bind (accelerating to 1 m/s: the kinematic limit and
-// the pyramid) and its multipliers, penalties and gains shift with the states.
-// Both clocks: the wall clock's deadline checks included.
+// the pyramid) and its multipliers, penalties and gains shift with the states, on both clocks (the wall
+// clock's deadline checks included).
 TEST(NoMalloc, ConstrainedDdpUpdatesDoNotAllocate) {
   for (auto [v, clock] : {std::pair{Variant::Linear, SolveClock::Model}, std::pair{Variant::Nonlinear, SolveClock::Model},
                           std::pair{Variant::Footsteps, SolveClock::Model}, std::pair{Variant::Footsteps, SolveClock::Wall}}) {
     const CentroidalFormulation f(OcpConfig{}, soloConstants(), v);
     DdpMpc mpc(f, DdpSettings{}, AlDdpSettings{}, clock);
-    GaitSchedule gait(GaitType::Trot);
-    MpcInput in;
-    in.height = soloComHeight();
-    in.x0[2] = in.height;
-    in.feet = feetUnderShoulders(0, 0, 0, f.config().footholdHeight);
-    in.reference = {1.0, 0.0, 0.0};
-    mpc.update(in, gait);  // sizes the buffers
-    long allocations = 0;
-    int outer = 0;
-    for (int k = 0; k < 30; ++k) {
-      gait.roll();
-      in.x0[6] = 0.03 * k;
-      testing_support::NoMallocScope guard;
-      (void)mpc.update(in, gait);
-      allocations += guard.count();
-      outer += mpc.lastResult().outerIterations;
-    }
-    EXPECT_EQ(allocations, 0) << variantName(v);
-    EXPECT_GT(outer, 0) << variantName(v);  // the multipliers moved
+    const Counted c = countAllocations(mpc, f, {1.0, 0.0, 0.0}, 0.03);
+    EXPECT_EQ(c.allocations, 0) << variantName(v);
+    EXPECT_GT(c.outer, 0) << variantName(v);  // the multipliers moved
   }
 }

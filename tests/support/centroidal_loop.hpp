@@ -18,6 +18,10 @@ struct LoopStep {
   const ocp::GaitSchedule& gait;             ///< the gait of the update
 };
 
+/// v* at update k rising by 0.04 m/s per update to 1 m/s and held: where the footstep MPC's kinematic
+/// limit binds (al_ddp_test, BM_ConstraintHandling).
+inline ocp::Twist2d rampToOneMetrePerSecond(int k) { return {std::min(1.0, 0.04 * k), 0.0, 0.0}; }
+
 /// Runs `updates` MPC updates; `reference(k)` is v* at update k; `observe` sees every step and may
 /// return false to stop early; `disturb` (optional) may change the plant before update k (a push).
 inline void runOnCentroidalPlant(ocp::CentroidalMpc& mpc, const ocp::CentroidalFormulation& f,

@@ -61,8 +61,8 @@ struct IpoptSettings {
   /// A recovery start: a warm start after a disturbance, where the previous plan's active set is likely
   /// wrong (a push, a foot landing early or late). Taken when the measured x0 is off the previous plan's
   /// state at this time by more than `recovery_deviation` in the base's linear velocity (∞-norm, m/s;
-  /// 0: never), unless that plan used its elastic slacks (an unreachable limit: see ipopt_mpc.cpp). `recovery_options` are then applied on top of `warm_options`: a larger barrier and
-  /// bound pushes, which let the iterate leave the old active set instead of crawling along its
+  /// 0: never), unless that plan used its elastic slacks (an unreachable limit: see ipopt_mpc.cpp).
+  /// `recovery_options` are then applied on top of `warm_options`: a larger barrier and bound pushes, which let the iterate leave the old active set instead of crawling along its
   /// boundary. Their keys must be keys of `warm_options` (so that the next warm start sets them back).
   /// 0.05 m/s: chosen on the pushes of the hybrid-push-tuning sweep, the threshold with the most updates
   /// after a push planned within the budget (docs/controller.md, docs/perf-notes.md).
