@@ -15,3 +15,6 @@ heuristic: code          # code: the authors' (T_stance/2, 0.5 sqrt(h/g), h refe
 heuristic_gain: 0.03     # k of the footstep heuristic (eq. 11)
 heuristic_clamp: 0.25    # m, |foothold − shoulder| per axis, heuristic
 foothold_height: 0.0155  # m: a foothold is the foot frame, the sphere's centre, on flat ground
+height_bound: off        # off | auto: when kinematic_limit cannot be met standing at the reference height | on (docs/ocp.md#the-least-violation-profile)
+height_drop: 0.03        # m: the plans' CoM stays above its reference height less this (else a plan meets a kinematic limit by crouching; the knees cannot)
+height_weight: 1.0e4     # DDP penalty on the height bound, per m² (not from the paper)

@@ -7,10 +7,13 @@ time_model:              # declared compute time of an update, setup + per_itera
   per_iteration: 0.9e-3  #   3.6 / 4.8 / 5.4 ms at 3 / 4 / 5 iterations; MUMPS: 2.0e-3 + 2.3e-3 per iteration)
 constraints: elastic     # elastic: kinematic rows with ℓ1 slacks (least violation when infeasible) | hard
 elastic_weight: 1.0e4    # ρ of the slacks, per m² (above the rows' multipliers: exact when feasible)
+height_elastic_weight: 2.0e4  # ρ_h of the height rows' slacks (ocp height_drop), per m: above what a crouch gains the kinematic slacks
 warm_start: true         # start from the previous solution shifted one node, primal and dual
 seed_mu_init: 1.0e-7     # the barrier a start from another solver's plan begins with (IpoptMpc::seed; the
                          #   controller's ipopt_start: ddp), with central bound multipliers
-feasible_at_deadline: 1.0e-6  # a deadline-stopped iterate violating no constraint by more is a plan (0: never)
+feasible_at_deadline: 1.0e-6  # a deadline-stopped iterate violating no constraint by more is a plan (0: never); it seeds the next update either way
+lift_warm_slacks: false  # a warm start raises the elastic slacks its shift left below their rows (duals kept)
+recover_after_least_violation: false  # a recovery start may follow a plan that used its slacks (crouching ones without the height bound)
 options:
   tol: 1e-6
   max_iter: 100

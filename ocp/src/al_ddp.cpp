@@ -11,12 +11,13 @@ namespace ocp {
 
 namespace {
 
-// One row: its violation |max(g, −λ/ρ)| (feasibility and complementarity), and its multiplier update.
-struct Row {
+// One family's rows: their violation |max(g, −λ/ρ)| (feasibility and complementarity), and their
+// multiplier updates.
+struct Rows {
   double cap, rho, tolerance;
   bool update;
   double worst = 0.0;
-  bool belowCap = false, violated = false;
+  bool violated = false, belowCap = false;
 
   void operator()(double g, double& lambda) {
     worst = std::max(worst, std::abs(std::max(g, -lambda / rho)));
@@ -34,8 +35,10 @@ struct Row {
 DdpMpc::Violation DdpMpc::violation(bool update) {
   const std::vector<StateVector>& xs = solver_.xs();
   const std::vector<ControlVector>& us = solver_.us();
-  Row friction{al_.multiplierMax.friction, rho_.friction, al_.violationTolerance, update};
-  Row kinematic{al_.multiplierMax.kinematic, rho_.kinematic, al_.violationTolerance, update};
+  const double tol = al_.violationTolerance;
+  Rows friction{al_.multiplierMax.friction, rho_.friction, tol, update};
+  Rows kinematic{al_.multiplierMax.kinematic, rho_.kinematic, tol, update};
+  Rows height{al_.multiplierMax.height, rho_.height, tol, update};
   std::array<Eigen::Matrix<double, 6, 1>, kFeet> gf;
   Eigen::Vector4d gk;
   for (int k = 0; k <= N_; ++k) {
@@ -48,13 +51,16 @@ DdpMpc::Violation DdpMpc::violation(bool update) {
         for (int row = 0; row < 6; ++row) friction(gf[i][row], m.friction[i][row]);
       }
     }
-    if (!m.kinematicRows) continue;
-    f_.kinematicRows(node, xs[runningPos_[k]], gk);
+    if (!m.stateRows) continue;
+    const StateVector& x = xs[runningPos_[k]];
+    f_.kinematicRows(node, x, gk);
     for (int i = 0; i < kFeet; ++i) {
       if (node.contacts[i]) kinematic(gk[i], m.kinematic[i]);
     }
+    if (f_.heightBounded()) height(f_.height(node, x), m.height);
   }
-  return {friction.worst, kinematic.worst, kinematic.violated, kinematic.belowCap, friction.belowCap};
+  auto family = [](const Rows& r) { return FamilyViolation{r.worst, r.violated, r.belowCap}; };
+  return {family(friction), family(kinematic), family(height)};
 }
 
 DdpResult DdpMpc::solveConstrained(bool cold, std::chrono::steady_clock::time_point start) {
@@ -71,10 +77,12 @@ DdpResult DdpMpc::solveConstrained(bool cold, std::chrono::steady_clock::time_po
   // family whose ρ did not grow in the last update; the violations of the last outer iteration carried
   if (cold) {
     rho_ = al_.penaltyInit;
-    lastViolation_ = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    const double inf = std::numeric_limits<double>::infinity();
+    lastViolation_ = {inf, inf, inf};
   } else {
     if (!grew_.friction) rho_.friction = std::max(al_.penaltyInit.friction, rho_.friction / al_.penaltyGrowth);
     if (!grew_.kinematic) rho_.kinematic = std::max(al_.penaltyInit.kinematic, rho_.kinematic / al_.penaltyGrowth);
+    if (!grew_.height) rho_.height = std::max(al_.penaltyInit.height, rho_.height / al_.penaltyGrowth);
   }
   grew_ = {};
 
@@ -101,13 +109,18 @@ DdpResult DdpMpc::solveConstrained(bool cold, std::chrono::steady_clock::time_po
     result.gap = r.gap;
     result.feasible = r.feasible;
     const Violation v = violation(false);
-    result.violation = std::max(v.friction, v.kinematic);
+    const double tol = al_.violationTolerance;
+    result.violation = std::max({v.friction.worst, v.kinematic.worst, v.height.worst});
     if (r.status != DdpStatus::Converged && r.status != DdpStatus::MaxIterations) return finish(r.status);  // a failure
     const bool stationary = r.status == DdpStatus::Converged;
     const bool exact = stationary && r.stop <= al_.stationarityTolerance;
-    if (exact && result.violation <= al_.violationTolerance) return finish(DdpStatus::Converged);
-    if (exact && v.kinematicViolated && !v.kinematicBelowCap && v.friction <= al_.violationTolerance) {
-      // every violated kinematic row at its cap, the friction rows met: the ℓ1-penalised, least-violating plan
+    if (exact && result.violation <= tol) return finish(DdpStatus::Converged);
+    // a state family met, or its violated rows all at their caps
+    auto settled = [&](const FamilyViolation& f) { return f.violated ? !f.belowCap : f.worst <= tol; };
+    if (exact && (v.kinematic.violated || v.height.violated) && settled(v.kinematic) && settled(v.height) &&
+        v.friction.worst <= tol) {
+      // every violated kinematic and height row at its cap, the friction rows met: the ℓ1-penalised,
+      // least-violating plan
       return finish(DdpStatus::LeastViolation);
     }
     if (!stationary) return finish(DdpStatus::MaxIterations);  // out of budget or time mid-solve
@@ -116,17 +129,16 @@ DdpResult DdpMpc::solveConstrained(bool cold, std::chrono::steady_clock::time_po
     ++result.outerIterations;
     omega *= 0.1;
     // a family whose violation stalls, with a violated row whose multiplier can still grow: a larger ρ
-    if (v.friction > al_.violationTolerance && v.friction > al_.progress * lastViolation_.friction && v.frictionBelowCap &&
-        rho_.friction < al_.penaltyMax.friction) {
-      rho_.friction = std::min(al_.penaltyMax.friction, rho_.friction * al_.penaltyGrowth);
-      grew_.friction = true;
-    }
-    if (v.kinematic > al_.violationTolerance && v.kinematic > al_.progress * lastViolation_.kinematic &&
-        v.kinematicBelowCap && rho_.kinematic < al_.penaltyMax.kinematic) {
-      rho_.kinematic = std::min(al_.penaltyMax.kinematic, rho_.kinematic * al_.penaltyGrowth);
-      grew_.kinematic = true;
-    }
-    lastViolation_ = {v.friction, v.kinematic};
+    auto grow = [&](const FamilyViolation& f, double last, double& rho, double max, bool& grew) {
+      if (f.worst > tol && f.worst > al_.progress * last && f.belowCap && rho < max) {
+        rho = std::min(max, rho * al_.penaltyGrowth);
+        grew = true;
+      }
+    };
+    grow(v.friction, lastViolation_.friction, rho_.friction, al_.penaltyMax.friction, grew_.friction);
+    grow(v.kinematic, lastViolation_.kinematic, rho_.kinematic, al_.penaltyMax.kinematic, grew_.kinematic);
+    grow(v.height, lastViolation_.height, rho_.height, al_.penaltyMax.height, grew_.height);
+    lastViolation_ = {v.friction.worst, v.kinematic.worst, v.height.worst};
     if (used >= budget || (until != Clock::time_point::max() && Clock::now() > until)) {
       return finish(DdpStatus::MaxIterations);
     }

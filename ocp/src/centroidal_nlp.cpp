@@ -52,6 +52,7 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
       nd.slacks = stanceCount(c);
       for (int j = 0; j < nd.slacks; ++j) nonNegative_.push_back(n_ + j);
       n_ += nd.slacks;
+      if (f_.heightBounded()) nd.heightSlack = n_, nonNegative_.push_back(n_++);
     }
     nd.localToGlobal.assign(nxa + nd.nl(), -1);
     for (int j = 0; j < 12; ++j) nd.localToGlobal[j] = nd.x >= 0 ? nd.x + j : -1;
@@ -72,6 +73,7 @@ void CentroidalNlp::setup(const Vector12& x0, const Horizon& horizon, const Foot
       nd.fric = m_, m_ += nc;
     }
     if (k >= 1) nd.kin = m_, m_ += nc;
+    if (k >= 1 && f_.heightBounded()) nd.height = m_++;
   }
   x.assign(n_, 0.0);
   zL.assign(n_, 0.0);
@@ -243,6 +245,7 @@ void CentroidalNlp::probeSparsity() {
     if (nd.kin >= 0) {
       for (const auto& [j, c] : p.kinematic) nd.jacKinematic.push_back({j, fits(c), nnzJac_++});
       if (nd.slacks > 0) nd.jacSlack = nnzJac_, nnzJac_ += nd.slacks;  // −s
+      if (nd.height >= 0) nd.jacHeight = nnzJac_, nnzJac_ += nd.heightSlack >= 0 ? 2 : 1;  // −p_z (−s_h)
     }
     for (const auto& [a, b] : p.hessian) {
       const int ga = nd.localToGlobal[fits(a)], gb = nd.localToGlobal[fits(b)];
@@ -274,7 +277,7 @@ void CentroidalNlp::coldStart(const Horizon& h) {
     // a slack's bound multiplier that of an inactive row, ρ − λ = ρ (with less, the first Newton step of a
     // warm start raises it ~10⁷-fold and the fraction-to-the-boundary rule cuts that step's primal part
     // to ~1e-7: one iteration lost per update)
-    for (int j = 0; j < nd.slacks; ++j) x[nd.slack + j] = 0.0, zL[nd.slack + j] = elasticWeight_;
+    forEachSlack(nd, [&](int v, int, double rho) { x[v] = 0.0, zL[v] = rho; });
   }
 }
 
@@ -291,28 +294,28 @@ double CentroidalNlp::costAt(const double* z) const {
 }
 
 void CentroidalNlp::zeroSlacks() {
-  for (const Node& nd : nodes_) {
-    for (int j = 0; j < nd.slacks; ++j) x[nd.slack + j] = 0.0;
-  }
+  for (const Node& nd : nodes_) forEachSlack(nd, [&](int v, int, double) { x[v] = 0.0; });
 }
 
 void CentroidalNlp::liftSlacks(double mu) {
   StateVector xa;
   ControlVector u;
+  auto lift = [&](double value, int v, int row, double rho) {
+    if (value <= x[v]) return;
+    x[v] = value;
+    if (mu <= 0.0) return;
+    zL[v] = mu / value;
+    lambda[row] = rho - zL[v];
+  };
   for (const Node& nd : nodes_) {
-    if (nd.slacks == 0) continue;
+    if (!elastic_ || nd.kin < 0) continue;
     localPoint(nd, x.data(), xa, u);
     for (int i = 0, j = 0; i < kFeet; ++i) {
       if (!nd.spec.contacts[i]) continue;
-      const double value = f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr);
-      double& s = x[nd.slack + j];
-      if (value > s) {
-        s = value;
-        zL[nd.slack + j] = mu / s;
-        lambda[nd.kin + j] = elasticWeight_ - zL[nd.slack + j];
-      }
+      lift(f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr), nd.slack + j, nd.kin + j, elasticWeight_);
       ++j;
     }
+    if (nd.heightSlack >= 0) lift(f_.height(nd.spec, xa), nd.heightSlack, nd.height, heightElasticWeight_);
   }
 }
 
@@ -379,6 +382,7 @@ bool CentroidalNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Numb
     if (nd.kin >= 0) {
       std::fill(gl + nd.kin, gl + nd.kin + nc, -kInfinity);
       std::fill(gu + nd.kin, gu + nd.kin + nc, 0.0);
+      if (nd.height >= 0) gl[nd.height] = -kInfinity, gu[nd.height] = 0.0;
     }
   }
   return true;
@@ -394,9 +398,7 @@ bool CentroidalNlp::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number*
 
 bool CentroidalNlp::eval_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::Number& obj) {
   obj = costAt(z);
-  for (const Node& nd : nodes_) {
-    for (int j = 0; j < nd.slacks; ++j) obj += elasticWeight_ * z[nd.slack + j];
-  }
+  for (const Node& nd : nodes_) forEachSlack(nd, [&](int v, int, double rho) { obj += rho * z[v]; });
   return std::isfinite(obj);
 }
 
@@ -413,7 +415,7 @@ bool CentroidalNlp::eval_grad_f(Ipopt::Index, const Ipopt::Number* z, bool, Ipop
     for (int c = 0; c < nxa; ++c) {
       if (nd.localToGlobal[c] >= 0) grad[nd.localToGlobal[c]] += gx[c];
     }
-    for (int j = 0; j < nd.slacks; ++j) grad[nd.slack + j] = elasticWeight_;
+    forEachSlack(nd, [&](int v, int, double rho) { grad[v] = rho; });
     if (nd.terminal) continue;
     gu.setZero(nd.nu());
     f_.forceCost(nd.spec, u, &gu, nullptr);
@@ -443,6 +445,7 @@ bool CentroidalNlp::eval_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt::In
         g[nd.kin + j] = f_.kinematic(nd.spec, i, xa, 1.0, nullptr, nullptr) - (nd.slacks > 0 ? z[nd.slack + j] : 0.0);
         ++j;
       }
+      if (nd.height >= 0) g[nd.height] = f_.height(nd.spec, xa) - (nd.heightSlack >= 0 ? z[nd.heightSlack] : 0.0);
     }
   }
   return true;
@@ -462,6 +465,9 @@ bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt
       for (const Entry& en : nd.jacFriction) iRow[en.index] = nd.fric + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
       for (const Entry& en : nd.jacKinematic) iRow[en.index] = nd.kin + en.localRow, jCol[en.index] = nd.localToGlobal[en.localCol];
       for (int j = 0; j < nd.slacks; ++j) iRow[nd.jacSlack + j] = nd.kin + j, jCol[nd.jacSlack + j] = nd.slack + j;
+      if (nd.height < 0) continue;
+      iRow[nd.jacHeight] = nd.height, jCol[nd.jacHeight] = nd.x + 2;
+      if (nd.heightSlack >= 0) iRow[nd.jacHeight + 1] = nd.height, jCol[nd.jacHeight + 1] = nd.heightSlack;
     }
     return true;
   }
@@ -495,6 +501,7 @@ bool CentroidalNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* z, bool, Ipopt
         }
       }
       if (nd.slacks > 0) std::fill(values + nd.jacSlack, values + nd.jacSlack + nd.slacks, -1.0);
+      if (nd.height >= 0) std::fill(values + nd.jacHeight, values + nd.jacHeight + (nd.heightSlack >= 0 ? 2 : 1), -1.0);
     }
   }
   return true;

@@ -19,8 +19,10 @@ class CentroidalNlp final : public Ipopt::TNLP {
   /// `settings.constraints == "elastic"`: every kinematic row gets a slack s ≥ 0, ‖sh − r‖² − d_lim² ≤ s,
   /// with ρ s added to the objective (ρ = settings.elasticWeight, per m²). With ρ above the rows'
   /// multipliers the plan is the hard-constrained one whenever that exists, else the least-violating.
+  /// The height rows z* − height_drop − p_z ≤ s_h likewise, with ρ_h s_h (ρ_h = settings.heightElasticWeight, per m).
   CentroidalNlp(const CentroidalFormulation& f, const IpoptSettings& settings)
-      : f_(f), elastic_(settings.constraints == "elastic"), elasticWeight_(settings.elasticWeight) {}
+      : f_(f), elastic_(settings.constraints == "elastic"), elasticWeight_(settings.elasticWeight),
+        heightElasticWeight_(settings.heightElasticWeight) {}
 
   /// Lays out the variables and constraints of this horizon and probes their sparsity. `feet`: where
   /// the feet in stance at node 0 stand (their footholds are fixed).
@@ -35,13 +37,16 @@ class CentroidalNlp final : public Ipopt::TNLP {
   int rowForce(int k) const { return nodes_[k].fric; }  ///< 1 row (f_min ≤ f_z ≤ f_max) per stance foot, foot order
   int rowKinematic(int k) const { return nodes_[k].kin; }  ///< 1 row per stance foot, foot order
   int varSlack(int k) const { return nodes_[k].slack; }    ///< elastic: 1 slack per kinematic row (−1: none)
+  int rowHeight(int k) const { return nodes_[k].height; }  ///< the height row, nodes 1..N
+  int varHeightSlack(int k) const { return nodes_[k].heightSlack; }  ///< elastic: its slack (−1: none)
   /// The OCP's own cost (ℓ_x, ℓ_f, ℓ_r, without the slacks' penalty) at the primal solution `x`.
   double ocpCost() const { return costAt(x.data()); }
   /// Zeroes the slacks of the starting point (the derivative checker's perturbed point).
   void zeroSlacks();
-  /// Elastic: makes the starting point consistent with the kinematic rows. Every slack below its row's
-  /// value at the primal point, s < ‖sh − r‖² − d_lim², is raised to it, with the duals of a violated
-  /// row at barrier μ (z_s = μ / s, λ = ρ − z_s).
+  /// Elastic: makes the starting point consistent with the kinematic and height rows. Every slack below
+  /// its row's value at the primal point (s < ‖sh − r‖² − d_lim², s_h < z* − height_drop − p_z) is raised
+  /// to it; with μ > 0 the duals of such a row too, at barrier μ (z_s = μ / s, λ = ρ − z_s: a seed, whose
+  /// duals are not its own), with μ = 0 the duals are kept (a warm start's, shifted).
   void liftSlacks(double mu);
   int numVariables() const { return n_; }
   int numConstraints() const { return m_; }
@@ -106,8 +111,9 @@ class CentroidalNlp final : public Ipopt::TNLP {
     std::array<int, kFeet> rNew{-1, -1, -1, -1};  // foothold pair created at this node
     std::array<int, kFeet> rVar{-1, -1, -1, -1};  // foothold pair in force at this node (stance feet)
     FootVectors rFixed = zeroFeet();    // footholds that are not variables
-    int dyn = -1, fric = -1, kin = -1;
+    int dyn = -1, fric = -1, kin = -1, height = -1;
     int slack = -1, slacks = 0, jacSlack = -1;  // elastic: first slack variable, their number, first Jacobian entry
+    int heightSlack = -1, jacHeight = -1;       // elastic: the height row's slack; the row's first Jacobian entry
     int identity = -1;                  // first Jacobian entry of the identity on x_{k+1}
     std::vector<int> localToGlobal;     // local [x_aug (nx), u (nu)] → variable (−1: fixed)
     std::vector<Entry> jacDynamics, jacFriction, jacKinematic, hessian;
@@ -146,7 +152,7 @@ class CentroidalNlp final : public Ipopt::TNLP {
 
   const CentroidalFormulation& f_;
   const bool elastic_;
-  const double elasticWeight_;
+  const double elasticWeight_, heightElasticWeight_;
   Vector12 x0_ = Vector12::Zero();
   std::vector<Node> nodes_;
   int n_ = 0, m_ = 0, nnzJac_ = 0, nnzHess_ = 0;
@@ -156,6 +162,12 @@ class CentroidalNlp final : public Ipopt::TNLP {
   std::vector<unsigned char> sharedVariable_;
   std::vector<std::pair<long long, int>> sharedPairs_;
   std::vector<int> nonNegative_;  // the ray weights and, elastic, the slacks (≥ 0)
+  // the slack of one elastic row and its weight: the kinematic rows', then the height row's
+  template <class F>
+  void forEachSlack(const Node& nd, F&& f) const {
+    for (int j = 0; j < nd.slacks; ++j) f(nd.slack + j, nd.kin + j, elasticWeight_);
+    if (nd.heightSlack >= 0) f(nd.heightSlack, nd.height, heightElasticWeight_);
+  }
   LocalMatrix Hlocal_;  // evaluation scratch (bounded: eval_* do not allocate)
 };
 

@@ -1,6 +1,7 @@
 #include "ocp/formulation.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "robot/algorithms.hpp"
@@ -52,6 +53,14 @@ CentroidalFormulation::CentroidalFormulation(const OcpConfig& config, const Robo
   const double mu = config_.mu;
   frictionC_ << 1, 0, -mu, -1, 0, -mu, 0, 1, -mu, 0, -1, -mu, 0, 0, -1, 0, 0, 1;
   frictionB_ << 0, 0, 0, 0, -config_.fzMin, config_.fzMax;
+  heightBounded_ = config_.heightBound == HeightBound::On ||
+                   (config_.heightBound == HeightBound::Auto && config_.kinematicLimit < standingReach());
+}
+
+double CentroidalFormulation::standingReach() const {
+  double reach = std::numeric_limits<double>::infinity();
+  for (const Vector3& sh : robot_.shoulders) reach = std::min(reach, robot_.comHeight + sh.z() - config_.footholdHeight);
+  return reach;
 }
 
 NodeSpec CentroidalFormulation::makeNode(const Contacts& contacts, const std::array<Vector3, kFeet>& footholds,
@@ -341,6 +350,15 @@ double CentroidalFormulation::kinematicPenalty(const NodeSpec& node, const Eigen
   return cost;
 }
 
+double CentroidalFormulation::heightPenalty(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                            StateVector* gx, MatrixXX* Hxx) const {
+  const double w = config_.heightWeight, c = height(node, x);
+  if (!heightBounded_ || w == 0.0 || c <= 0.0) return 0.0;
+  if (gx) (*gx)[2] -= 2.0 * w * c;
+  if (Hxx) (*Hxx)(2, 2) += 2.0 * w;
+  return w * c * c;
+}
+
 // ---------------------------------------------------------------- augmented-Lagrangian form
 
 void CentroidalFormulation::frictionRows(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u,
@@ -395,7 +413,7 @@ double CentroidalFormulation::frictionAugmented(const NodeSpec& node, const Eige
 double CentroidalFormulation::kinematicAugmented(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
                                                  const NodeMultipliers& m, double rho, double cap, StateVector* gx,
                                                  MatrixXX* Hxx) const {
-  if (!m.kinematicRows) return 0.0;
+  if (!m.stateRows) return 0.0;
   double value = 0.0;
   const bool derivatives = gx || Hxx;
   StateVector grad(nx());
@@ -413,6 +431,16 @@ double CentroidalFormulation::kinematicAugmented(const NodeSpec& node, const Eig
     }
   }
   return value;
+}
+
+double CentroidalFormulation::heightAugmented(const NodeSpec& node, const Eigen::Ref<const StateVector>& x,
+                                              const NodeMultipliers& m, double rho, double cap, StateVector* gx,
+                                              MatrixXX* Hxx) const {
+  if (!m.stateRows || !heightBounded_) return 0.0;
+  const RowTerm t = rowTerm(height(node, x), m.height, rho, cap);
+  if (gx) (*gx)[2] -= t.slope;
+  if (Hxx) (*Hxx)(2, 2) += t.curvature;
+  return t.value;
 }
 
 }  // namespace ocp

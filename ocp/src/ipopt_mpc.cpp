@@ -54,8 +54,9 @@ struct IpoptMpc::Impl {
     std::vector<FootVectors> r;
     std::vector<std::array<Eigen::Vector4d, kFeet>> w, zW;  // ray weights of the forces and their bound multipliers
     std::vector<std::array<double, kFeet>> lamFz, lamKin, slack, zSlack;
+    std::vector<Eigen::Vector3d> height;  // the height row: λ, its slack, the slack's bound multiplier
     std::vector<Contacts> contacts, touchdown;
-    double maxSlack = 0.0;  // the largest elastic slack of the plan (m²)
+    double maxSlack = 0.0;  // the largest elastic slack of the plan (m² or m)
   } prev;
   MpcSolution solution;
 
@@ -72,7 +73,7 @@ struct IpoptMpc::Impl {
     nlp = new CentroidalNlp(formulation, settings);
     prev.x.resize(N + 1), prev.lamDyn.resize(N + 1), prev.w.resize(N + 1), prev.zW.resize(N + 1), prev.r.resize(N + 1);
     prev.lamFz.resize(N + 1), prev.lamKin.resize(N + 1), prev.slack.resize(N + 1), prev.zSlack.resize(N + 1);
-    prev.contacts.resize(N + 1), prev.touchdown.resize(N + 1);
+    prev.contacts.resize(N + 1), prev.touchdown.resize(N + 1), prev.height.resize(N + 1);
     solution.contacts.resize(N + 1);
     solution.footholds.resize(N + 1);
     solution.forceTrajectory.resize(N);
@@ -131,18 +132,28 @@ struct IpoptMpc::Impl {
           ++j;
         }
       }
+      if (p.rowHeight(k) >= 0 && k + 1 <= N) {
+        p.lambda[p.rowHeight(k)] = prev.height[k + 1][0];
+        if (p.varHeightSlack(k) >= 0) p.x[p.varHeightSlack(k)] = prev.height[k + 1][1], p.zL[p.varHeightSlack(k)] = prev.height[k + 1][2];
+      }
     }
+    // A row the shifted point violates beyond its slack (a node new to the horizon, a foot that landed
+    // off its plan) gets its slack raised to it, the duals kept. (The duals of a violated row too, as for
+    // a seed, made a walk at 1.5 m/s fall: a row barely violated by the shift got the elastic weight as
+    // its multiplier.)
+    if (settings.liftWarmSlacks) p.liftSlacks(0.0);
     return Start::Warm;
   }
 
   // A disturbance since the previous plan (a warm start then recovers): the measured x0's linear velocity
-  // off the previous plan's at this time by more than recovery_deviation, while that plan met its limits.
-  // A plan that used its elastic slacks (a limit the data make unreachable) is not recovered from: its
-  // least-violating successors crouch, and a robot that took them up fell (a kinematic limit of 0.16 m at
-  // 1 m/s); its warm starts stop at the budget and the fallback's plans stand in, as before.
+  // off the previous plan's at this time by more than recovery_deviation. Unless recover_after_least_violation,
+  // not after a plan that used its elastic slacks (a limit the data make unreachable): without the height
+  // bound its least-violating successors crouch, and a robot that took them up fell (a kinematic limit of
+  // 0.16 m at 1 m/s); its warm starts stop at the budget and the fallback's plans stand in.
   bool disturbed(const Vector12& x0) const {
     constexpr double kSlackInUse = 1e-6;  // m²: an inactive row's slack is ~μ/ρ, a used one ≥ 1e-3
-    return settings.recoveryDeviation > 0.0 && prev.maxSlack <= kSlackInUse &&
+    if (!settings.recoverAfterLeastViolation && prev.maxSlack > kSlackInUse) return false;
+    return settings.recoveryDeviation > 0.0 &&
            (x0.segment<3>(6) - prev.x[1].segment<3>(6)).cwiseAbs().maxCoeff() > settings.recoveryDeviation;
   }
 
@@ -194,6 +205,11 @@ struct IpoptMpc::Impl {
           prev.maxSlack = std::max(prev.maxSlack, prev.slack[k][i]);
         }
         if (node.contacts[i]) ++j;
+      }
+      if (p.rowHeight(k) >= 0) {
+        const int v = p.varHeightSlack(k);
+        prev.height[k] = {p.lambda[p.rowHeight(k)], v >= 0 ? p.x[v] : 0.0, v >= 0 ? p.zL[v] : 0.0};
+        prev.maxSlack = std::max(prev.maxSlack, prev.height[k][1]);
       }
       if (k < N) {
         for (int j = 0; j < 12; ++j) prev.lamDyn[k][j] = p.lambda[p.rowDynamics(k) + j];

@@ -158,7 +158,7 @@ void DdpMpc::guess() {
       } else {
         lambda.setZero();
       }
-      lambda.kinematicRows = k > 0;  // node 0's state is x0: its rows are constants
+      lambda.stateRows = k > 0;  // node 0's state is x0: its rows are constants
       for (int i = 0; i < kFeet; ++i) {
         if (horizon_.nodes[k].contacts[i]) continue;
         lambda.friction[i].setZero();
@@ -286,6 +286,19 @@ double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s) 
     for (int i = 0; i < kFeet; ++i) {
       if (c[i]) worst = std::max(worst, f.kinematic(node, i, x, 1.0, nullptr, nullptr));
     }
+  }
+  return worst;
+}
+
+double heightViolation(const CentroidalFormulation& f, const MpcSolution& s) {
+  double worst = 0.0;
+  if (!f.heightBounded()) return worst;
+  for (std::size_t k = 1; k < s.states.size(); ++k) {
+    NodeSpec node;  // (the bound reads the reference height only)
+    node.xref = s.reference[k];
+    StateVector x = StateVector::Zero(f.nx());
+    x.head<12>() = s.states[k];
+    worst = std::max(worst, f.height(node, x));
   }
   return worst;
 }

@@ -74,6 +74,9 @@ TEST(Config, ErrorsNameTheFileTheKeyAndTheValue) {
   EXPECT_NE(error("list: [{gain: 1}, {gane: 1}]").find("list[1].gane"), std::string::npos);
   EXPECT_NE(error("inner: 3").find("inner"), std::string::npos);
   EXPECT_NE(error("count: [1, 2").find("test.yaml:"), std::string::npos);  // malformed YAML
+  // a key given twice (yaml-cpp keeps both and reads the first: the second would be silently ignored)
+  EXPECT_EQ(error("count: 1\ncount: 2"), "test.yaml: key 'count' appears twice");
+  EXPECT_EQ(error("inner: {gain: 1, gain: 2}"), "test.yaml: key 'inner.gain' appears twice");
 }
 
 TEST(Config, SavedConfigLoadsBackIdentically) {

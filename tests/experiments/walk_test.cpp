@@ -224,19 +224,43 @@ TEST(ClosedLoop, WhereIpoptMissesEveryUpdateTheHybridWalksAsDdpAlone) {
 }
 
 // A kinematic limit the robot cannot reach (0.16 m: the feet stand ~0.2 m below the shoulders) at 1 m/s.
-// Ipopt's least-violating plans crouch, and a robot that takes them up falls (the knee at its limit within
-// 0.3 s, seen when recovery starts followed such plans). So no recovery start follows a plan that used
-// its elastic slacks: the warm starts stop at their budget, and the walk runs on the DDP fallback.
-TEST(ClosedLoop, AtAnUnreachableKinematicLimitTheHybridWalksOnItsFallback) {
+// By default Ipopt's least-violating plans would crouch, and a robot that takes them up falls (the knee at
+// its limit within 0.3 s). So no recovery start follows a plan that used its elastic slacks: the warm
+// starts stop at their budget, and the walk runs on the DDP fallback.
+WalkConfig unreachableLimitWalk() {
   WalkConfig config;
   config.scenario = "custom";
   config.knots = {{0.0, 0.0, 0.0, 0.0}, {2.0, 1.0, 0.0, 0.0}, {5.0, 1.0, 0.0, 0.0}, {7.0, 0.0, 0.0, 0.0}};
   config.controller.variant = ocp::Variant::Footsteps;
   config.controller.solver = wbc::Solver::Ipopt;
   config.controller.ocp.kinematicLimit = 0.16;
-  const WalkSummary s = walk(config, "unreachable-limit");
+  return config;
+}
+
+TEST(ClosedLoop, AtAnUnreachableKinematicLimitTheHybridWalksOnItsFallback) {
+  const WalkSummary s = walk(unreachableLimitWalk(), "unreachable-limit");
   EXPECT_FALSE(s.fell) << s.dampingReason;
   EXPECT_GT(s.stats.ddpFallbacks, s.stats.mpcUpdates * 9 / 10);
+}
+
+// The least-violation profile (docs/ipopt.md): the height bound (auto: on at a limit no standing plan
+// meets), the warm start's slacks lifted, deadline iterates within 1e-4 taken, recovery after
+// least-violating plans. The plans then slow the robot instead of crouching, and it walks on Ipopt's own
+// plans, their violation reported. (In sync mode; threaded, it falls: docs/controller.md.)
+TEST(ClosedLoop, AtAnUnreachableKinematicLimitTheLeastViolationProfileWalksOnIpoptsPlans) {
+  WalkConfig config = unreachableLimitWalk();
+  config.controller.ocp.heightBound = ocp::HeightBound::Auto;
+  config.controller.ipopt.liftWarmSlacks = true;
+  config.controller.ipopt.feasibleAtDeadline = 1e-4;
+  config.controller.ipopt.recoverAfterLeastViolation = true;
+  const WalkSummary s = walk(config, "unreachable-limit-profile");
+  EXPECT_FALSE(s.fell) << s.dampingReason;
+  EXPECT_LE(s.stats.ddpFallbacks, s.stats.mpcUpdates / 10);
+  EXPECT_GT(s.plannedKinematicViolation, 1e-3);  // least-violating plans, reported
+  EXPECT_LT(s.distance, 1.5);                    // slowed: 1 m/s asked for 3 s
+  // the same without the height bound: the plans crouch and the robot falls
+  config.controller.ocp.heightBound = ocp::HeightBound::Off;
+  EXPECT_TRUE(walk(config, "unreachable-limit-profile-no-bound").fell);
 }
 
 // Found by the study (docs/study.md; turning at 5 rad/s, seed 1): the constrained DDP's warm start,

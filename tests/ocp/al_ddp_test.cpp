@@ -60,9 +60,13 @@ PlanGap relativeGap(const MpcSolution& a, const MpcSolution& b) {
   return g;
 }
 
-// Active rows of a plan: friction rows within 1e-7 N of their bound, kinematic rows within 1e-7 m².
-std::pair<int, int> activeRows(const CentroidalFormulation& f, const MpcSolution& s) {
-  int fr = 0, kin = 0;
+// Active rows of a plan: friction rows within 1e-7 N of their bound, kinematic rows within 1e-7 m², height
+// rows within 1e-7 m.
+struct ActiveRows {
+  int friction = 0, kinematic = 0, height = 0;
+};
+ActiveRows activeRows(const CentroidalFormulation& f, const MpcSolution& s) {
+  int fr = 0, kin = 0, h = 0;
   for (std::size_t k = 0; k < s.states.size(); ++k) {
     NodeSpec node = f.makeNode(s.contacts[k], s.footholds[k], s.reference[k]);
     if (k < s.forceTrajectory.size()) {
@@ -81,15 +85,16 @@ std::pair<int, int> activeRows(const CentroidalFormulation& f, const MpcSolution
     for (int i = 0; i < kFeet; ++i) {
       if (s.contacts[k][i] && f.kinematic(node, i, x, 1.0, nullptr, nullptr) > -1e-7) ++kin;
     }
+    if (f.height(node, x) > -1e-7) ++h;
   }
-  return {fr, kin};
+  return {fr, kin, h};
 }
 
 struct Binding {
   Variant variant;
   double vx0;
   Twist2d reference;
-  double kinematicLimit;
+  double kinematicLimit, heightDrop;
   const char* what;
 };
 
@@ -104,17 +109,19 @@ TEST(AlDdp, ADivergedIterateIsNoPlan) {
 
 TEST(AlDdp, WhereConstraintsBindItsPlanIsIpoptsHardOptimum) {
   const Binding cases[] = {
-      {Variant::Linear, 0.0, {0.0, 1.0, 0.0}, 0.235, "1 m/s sideways from rest: the pyramid binds"},
-      {Variant::Nonlinear, 0.0, {0.0, 1.0, 0.0}, 0.235, "1 m/s sideways from rest: the pyramid binds"},
-      {Variant::Footsteps, 0.0, {0.0, 2.0, 0.0}, 0.235, "2 m/s sideways from rest: the pyramid binds"},
-      {Variant::Linear, 1.0, {1.0, 0.0, 0.0}, 0.235, "1 m/s forward: the kinematic limit binds"},
-      {Variant::Nonlinear, 1.0, {1.0, 0.0, 0.0}, 0.235, "1 m/s forward: the kinematic limit binds"},
-      {Variant::Footsteps, 1.0, {1.0, 0.0, 0.0}, 0.22, "1 m/s forward, d_lim 0.22 m: the kinematic limit binds"},
+      {Variant::Linear, 0.0, {0.0, 1.0, 0.0}, 0.235, 0.03, "1 m/s sideways from rest: the pyramid binds"},
+      {Variant::Nonlinear, 0.0, {0.0, 1.0, 0.0}, 0.235, 0.03, "1 m/s sideways from rest: the pyramid binds"},
+      {Variant::Footsteps, 0.0, {0.0, 2.0, 0.0}, 0.235, 0.03, "2 m/s sideways from rest: the pyramid binds"},
+      {Variant::Linear, 1.0, {1.0, 0.0, 0.0}, 0.235, 0.05, "1 m/s forward: the kinematic limit binds"},
+      {Variant::Nonlinear, 1.0, {1.0, 0.0, 0.0}, 0.235, 0.05, "1 m/s forward: the kinematic limit binds"},
+      {Variant::Footsteps, 1.0, {1.0, 0.0, 0.0}, 0.22, 0.03, "1 m/s forward, d_lim 0.22 m: the kinematic limit binds"},
   };
   const GaitSchedule gait(GaitType::Trot);
   for (const Binding& c : cases) {
     OcpConfig config;
     config.kinematicLimit = c.kinematicLimit;
+    config.heightBound = HeightBound::On;  // (auto leaves it off at these limits: the height rows tested too)
+    config.heightDrop = c.heightDrop;
     const CentroidalFormulation f(config, soloConstants(), c.variant);
     IpoptMpc ipopt(f, hardOptimum());
     DdpSettings inner;
@@ -122,13 +129,14 @@ TEST(AlDdp, WhereConstraintsBindItsPlanIsIpoptsHardOptimum) {
     const MpcInput in = standingInput(c.reference, c.vx0);
     const MpcSolution a = ipopt.update(in, gait);
     const MpcSolution b = al.update(in, gait);
-    const auto [fr, kin] = activeRows(f, a);
+    const auto [fr, kin, h] = activeRows(f, a);
     const PlanGap g = relativeGap(a, b);
-    std::printf("%s %s: Ipopt '%s' (%d it), AL-DDP '%s' (%d it, %d outer); active rows %d friction, %d kinematic; "
-                "relative gap states %.1e, forces %.1e, footholds %.1e m; costs %.10f / %.10f; violation %.1e N, %.1e m²\n",
-                variantName(c.variant).c_str(), c.what, a.status, a.iterations, b.status, b.iterations,
-                al.lastResult().outerIterations, fr, kin, g.states, g.forces, g.footholds, a.cost, b.cost,
-                frictionViolation(f, b), kinematicViolation(f, b));
+    std::printf("%s %s, height drop %.2f m: Ipopt '%s' (%d it), AL-DDP '%s' (%d it, %d outer); active rows %d friction, "
+                "%d kinematic, %d height; relative gap states %.1e, forces %.1e, footholds %.1e m; costs %.10f / %.10f; "
+                "violation %.1e N, %.1e m², %.1e m\n",
+                variantName(c.variant).c_str(), c.what, c.heightDrop, a.status, a.iterations, b.status, b.iterations,
+                al.lastResult().outerIterations, fr, kin, h, g.states, g.forces, g.footholds, a.cost, b.cost,
+                frictionViolation(f, b), kinematicViolation(f, b), heightViolation(f, b));
     ASSERT_TRUE(a.ok) << a.status;
     ASSERT_TRUE(b.ok) << b.status;
     EXPECT_STREQ(b.status, "converged");
@@ -148,7 +156,7 @@ TEST(AlDdp, WhereNoConstraintBindsItEqualsPenaltyFreeDdp) {
   const GaitSchedule gait(GaitType::Trot);
   for (Variant v : {Variant::Linear, Variant::Nonlinear, Variant::Footsteps}) {
     OcpConfig free;
-    free.frictionWeight = free.kinematicWeight = 0.0;
+    free.frictionWeight = free.kinematicWeight = free.heightWeight = 0.0;
     const CentroidalFormulation f(free, soloConstants(), v);
     DdpSettings ds;
     ds.maxIterations = 500;
@@ -157,11 +165,11 @@ TEST(AlDdp, WhereNoConstraintBindsItEqualsPenaltyFreeDdp) {
     const MpcInput in = standingInput({0.3, 0.0, 0.1}, 0.3);
     const MpcSolution a = ddp.update(in, gait);
     const MpcSolution b = al.update(in, gait);
-    const auto [fr, kin] = activeRows(f, a);
+    const auto [fr, kin, h] = activeRows(f, a);
     const PlanGap g = relativeGap(a, b);
     double lambda = 0.0;
     for (int k = 0; k <= f.config().horizon; ++k) {
-      lambda = std::max(lambda, al.multipliers(k).kinematic.maxCoeff());
+      lambda = std::max({lambda, al.multipliers(k).kinematic.maxCoeff(), al.multipliers(k).height});
       for (const auto& row : al.multipliers(k).friction) lambda = std::max(lambda, row.maxCoeff());
     }
     std::printf("%s, nothing binds: DDP '%s' (%d it), AL-DDP '%s' (%d it, %d outer); gaps %.1e / %.1e / %.1e; "
@@ -169,7 +177,7 @@ TEST(AlDdp, WhereNoConstraintBindsItEqualsPenaltyFreeDdp) {
                 al.lastResult().outerIterations, g.states, g.forces, g.footholds, lambda);
     ASSERT_STREQ(a.status, "converged");
     ASSERT_STREQ(b.status, "converged");
-    EXPECT_EQ(fr + kin, 0);
+    EXPECT_EQ(fr + kin + h, 0);
     EXPECT_EQ(lambda, 0.0);
     EXPECT_LE(g.states, 1e-8);  // (both stopped at Σ‖Q_u‖² ≤ 1e-16)
     EXPECT_LE(g.forces, 1e-8);

@@ -141,6 +141,7 @@ TEST(DdpMpc, LinearVariantWithoutActivePenaltyIsAnLqProblem) {
     const NodeSpec node = c.f.makeNode(s.contacts[k], s.footholds[k], s.reference[k]);
     StateVector x = s.states[k];
     EXPECT_EQ(c.f.kinematicPenalty(node, x, nullptr, nullptr), 0.0) << k;
+    EXPECT_EQ(c.f.heightPenalty(node, x, nullptr, nullptr), 0.0) << k;
     ControlVector u(node.nu());
     for (int i = 0, j = 0; i < kFeet; ++i) {
       if (node.contacts[i]) u.segment<3>(3 * j++) = s.forceTrajectory[k][i];
@@ -148,7 +149,7 @@ TEST(DdpMpc, LinearVariantWithoutActivePenaltyIsAnLqProblem) {
     EXPECT_EQ(c.f.frictionPenalty(node, u, nullptr, nullptr), 0.0) << k;
   }
   // the KKT solve of the same problem, built from the same nodes, linearised anywhere the penalties are
-  // inactive (it is LQ there): zero states, 5 N vertical forces
+  // inactive (it is LQ there): the reference states, 5 N vertical forces
   CentroidalFormulation& f = c.f;
   std::vector<CentroidalRunningModel> running;
   std::vector<const ActionModel*> ptrs;
@@ -158,12 +159,12 @@ TEST(DdpMpc, LinearVariantWithoutActivePenaltyIsAnLqProblem) {
   for (int k = 0; k < f.config().horizon; ++k) {
     running[k].setNode(f.makeNode(s.contacts[k], s.footholds[k], s.reference[k]));
     ptrs.push_back(&running[k]);
-    xbar.push_back(StateVector::Zero(12));
+    xbar.push_back(StateVector(s.reference[k]));
     ControlVector u = ControlVector::Zero(running[k].nu());
     for (int j = 2; j < u.size(); j += 3) u[j] = 5.0;
     ubar.push_back(u);
   }
-  xbar.push_back(StateVector::Zero(12));
+  xbar.push_back(StateVector(s.reference.back()));
   CentroidalTerminalModel terminal(f);
   terminal.setNode(f.makeNode(c.gait.at(f.config().horizon), s.footholds.back(), s.reference.back()));
   const auto kkt = testing_support::solveLqKkt(Eigen::VectorXd(c.input.x0), ptrs, terminal, xbar, ubar);

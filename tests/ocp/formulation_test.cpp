@@ -256,12 +256,77 @@ TEST_P(FormulationTest, AugmentedLagrangianTermsMatchFiniteDifferences) {
     ControlVector inside = ControlVector::Zero(nu);
     for (int j = 0; j < nu / 3; ++j) inside[3 * j + 2] = 10.0;
     EXPECT_EQ(f.frictionAugmented(c.node, inside, none, rhoF, capF, nullptr, nullptr), 0.0);
-    none.kinematicRows = false;
+    none.stateRows = false;
     EXPECT_EQ(f.kinematicAugmented(c.node, x, none, rhoK, capK, nullptr, nullptr), 0.0);
   }
   for (int family = 0; family < 2; ++family) {
     for (int kind = 0; kind < 4; ++kind) EXPECT_GT(kinds[family][kind], 0) << "family " << family << ", kind " << kind;
   }
+}
+
+// The height bound z* − height_drop − p_z ≤ 0: its row, the DDP's penalty (the row is linear: its
+// Gauss–Newton Hessian is exact) and the augmented term of each kind, against central differences.
+TEST_P(FormulationTest, HeightBoundTermsMatchFiniteDifferences) {
+  OcpConfig bounded;
+  bounded.heightBound = HeightBound::On;
+  const CentroidalFormulation f(bounded, soloConstants(), GetParam());
+  const Case c = randomCase(f, 70, kContactSets[0]);
+  const double drop = f.config().heightDrop, rho = 50.0, cap = 3.0;
+  StateVector low = c.x, high = c.x;
+  low[2] = c.node.xref[2] - drop - 0.01;   // 1 cm below the bound
+  high[2] = c.node.xref[2] - drop + 0.01;  // 1 cm above it
+  EXPECT_NEAR(f.height(c.node, low), 0.01, 1e-12);
+  EXPECT_NEAR(f.height(c.node, high), -0.01, 1e-12);
+  EXPECT_EQ(f.heightPenalty(c.node, high, nullptr, nullptr), 0.0);
+  EXPECT_NEAR(f.heightPenalty(c.node, low, nullptr, nullptr), f.config().heightWeight * 1e-4, 1e-9);
+  expectDerivativesMatch<StateVector, MatrixXX>(
+      [&](const StateVector& x, StateVector* g, MatrixXX* H) { return f.heightPenalty(c.node, x, g, H); }, low);
+  // violated, held (λ + ρ g > 0 above the bound), inactive, past the cap
+  const std::pair<const StateVector*, double> kinds[] = {{&low, 0.1}, {&high, 1.0}, {&high, 0.1}, {&low, 2.9}};
+  for (const auto& [x, lambda] : kinds) {
+    NodeMultipliers m;
+    m.setZero();
+    m.height = lambda;
+    expectDerivativesMatch<StateVector, MatrixXX>(
+        [&](const StateVector& v, StateVector* g, MatrixXX* H) { return f.heightAugmented(c.node, v, m, rho, cap, g, H); },
+        *x);
+    m.stateRows = false;  // node 0: the row is a constant
+    EXPECT_EQ(f.heightAugmented(c.node, *x, m, rho, cap, nullptr, nullptr), 0.0);
+  }
+}
+
+// height_bound off (the default) never holds the bound; auto where the kinematic limit cannot be met
+// standing at the reference height (every foot under its shoulder), so that any plan meeting it would
+// crouch; on always.
+TEST(Formulation, TheHeightBoundHoldsWhereTheLimitCannotBeMetStanding) {
+  OcpConfig config;
+  EXPECT_FALSE(CentroidalFormulation(config, soloConstants(), Variant::Linear).heightBounded());  // off by default
+  config.kinematicLimit = 0.16;
+  EXPECT_FALSE(CentroidalFormulation(config, soloConstants(), Variant::Linear).heightBounded());
+  config.heightBound = HeightBound::Auto;
+  const double reach = CentroidalFormulation(config, soloConstants(), Variant::Footsteps).standingReach();
+  std::printf("standing reach %.4f m (CoM height %.4f m)\n", reach, soloConstants().comHeight);
+  EXPECT_GT(reach, 0.18);
+  EXPECT_LT(reach, 0.235);  // the default limit is met standing: no bound
+  const std::pair<double, bool> cases[] = {{0.235, false}, {reach + 1e-9, false}, {reach - 1e-9, true}, {0.16, true}};
+  for (const auto& [limit, bounded] : cases) {
+    config.kinematicLimit = limit;
+    EXPECT_EQ(CentroidalFormulation(config, soloConstants(), Variant::Linear).heightBounded(), bounded) << limit;
+  }
+  config.heightBound = HeightBound::On;
+  config.kinematicLimit = 0.235;
+  EXPECT_TRUE(CentroidalFormulation(config, soloConstants(), Variant::Linear).heightBounded());
+  config.heightBound = HeightBound::Off;
+  config.kinematicLimit = 0.16;
+  const CentroidalFormulation off(config, soloConstants(), Variant::Linear);
+  EXPECT_FALSE(off.heightBounded());
+  StateVector low = StateVector::Zero(12);  // far below the bound: no penalty, no term, when off
+  NodeSpec node;
+  node.xref[2] = soloConstants().comHeight;
+  NodeMultipliers m;
+  m.setZero();
+  EXPECT_EQ(off.heightPenalty(node, low, nullptr, nullptr), 0.0);
+  EXPECT_EQ(off.heightAugmented(node, low, m, 1.0, 10.0, nullptr, nullptr), 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, FormulationTest,

@@ -269,8 +269,10 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
   const GaitSchedule gait(GaitType::Trot);
   OcpConfig config;
   config.kinematicLimit = 0.1;  // unreachable: the hard form is infeasible (above)
+  config.heightBound = HeightBound::Auto;  // the least-violation profile: on here, no standing plan meets 0.1 m
   const CentroidalFormulation f(config, soloConstants(), Variant::Footsteps);
   IpoptSettings s;  // elastic, default deadlines: iteration budgets on the model clock
+  s.liftWarmSlacks = true, s.feasibleAtDeadline = 1e-4, s.recoverAfterLeastViolation = true;  // (the profile)
   const int warmBudget = s.timeModel.iterationsWithin(s.deadline), coldBudget = s.timeModel.iterationsWithin(s.coldDeadline);
   IpoptMpc mpc(f, s);
   const MpcSolution& sol = mpc.update(standingInput({}), gait);
@@ -288,12 +290,12 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
   const MpcSolution& sol2 = mpc2.update(standingInput({}), gait);
   ASSERT_TRUE(sol2.ok) << sol2.status;
   EXPECT_NEAR(kinematicViolation(f, sol2), violation, 0.01 * violation);
-  // The next (warm) updates. On a plant that follows the plan (x_0 ← the plan's own x_1) the limit is
-  // reached by crouching: each warm update converges within its budget and the violation falls to
-  // zero. On a robot that cannot crouch (x_0 back at the standing state every update, as the knee's
-  // safety limit does in Bullet) every warm start contradicts x_0 and they end at their deadline,
-  // never "infeasible", each continuing from the last; without a deadline they converge to the cold
-  // solve's least violation (the iterations are printed).
+  // The next (warm) updates. On a plant that follows the plan (x_0 ← the plan's own x_1) the CoM goes down
+  // to its height bound and no further (the knees could not follow: OcpConfig::heightDrop): each warm
+  // update converges within its budget, the violation falls to the least one at that height and stays.
+  // On a robot held at the standing state (x_0 back there every update) every warm start ends within its
+  // budget too, never "infeasible"; without a deadline they converge to the cold solve's least violation
+  // (the iterations are printed).
   IpoptSettings unbounded = s;
   unbounded.deadline = 0.0;
   unbounded.options["max_iter"] = "1000";
@@ -316,14 +318,19 @@ TEST(IpoptMpc, ElasticModeGivesTheLeastViolatingPlanWhereTheHardOneIsInfeasible)
                 kinematicViolation(f, u));
     ASSERT_TRUE(a.ok) << k << ": " << a.status;
     EXPECT_LE(a.iterations, warmBudget) << k;
-    EXPECT_LE(kinematicViolation(f, a), last + 1e-9) << k;  // the crouch brings the feet within reach
+    EXPECT_LE(kinematicViolation(f, a), last + 1e-6) << k;  // the crouch brings the feet nearer
+    EXPECT_LE(heightViolation(f, a), 1e-6) << k;              // down to the bound, not below
     last = kinematicViolation(f, a);
     EXPECT_LE(w.iterations, warmBudget) << k;
     EXPECT_TRUE(w.ok || std::string(w.status) == "deadline") << k << ": " << w.status;
     ASSERT_TRUE(u.ok) << k << ": " << u.status;
     EXPECT_NEAR(kinematicViolation(f, u), violation, 0.01 * violation) << k;
   }
-  EXPECT_LT(last, 1e-6);  // within reach after ten updates (0.2 s)
+  // at the bound after ten updates (0.2 s): still out of reach, by what the last 3 cm would have given
+  Vector12 low = next;
+  EXPECT_NEAR(low[2], standingInput({}).x0[2] - config.heightDrop, 2e-3);
+  EXPECT_GT(last, 1e-3);
+  EXPECT_LT(last, 0.8 * violation);
 }
 
 TEST(IpoptMpc, ElasticModePlansTheUnreachableSidewaysReference) {
@@ -374,9 +381,12 @@ TEST(IpoptMpc, ElasticModeEqualsTheHardPlanWhereThatIsFeasible) {
     for (std::size_t k = 0; k < sa.forceTrajectory.size(); ++k) {
       for (int i = 0; i < kFeet; ++i) df = std::max(df, (sa.forceTrajectory[k][i] - sb.forceTrajectory[k][i]).cwiseAbs().maxCoeff());
     }
+    double drop = 0.0;
+    for (std::size_t k = 0; k < sa.states.size(); ++k) drop = std::max(drop, sa.reference[k][2] - sa.states[k][2]);
     std::printf("%s %.0f m/s sideways: elastic vs hard, max |Δx| %.1e, |Δf| %.1e N, |Δr| %.1e m, costs %.10f / %.10f, "
-                "kinematic violation %.1e / %.1e\n",
-                variantName(variant).c_str(), vy, dx, df, dr, sa.cost, sb.cost, kinematicViolation(f, sa), kinematicViolation(f, sb));
+                "kinematic violation %.1e / %.1e, lowest CoM %.4f m below the reference\n",
+                variantName(variant).c_str(), vy, dx, df, dr, sa.cost, sb.cost, kinematicViolation(f, sa),
+                kinematicViolation(f, sb), drop);
     // The same plan: states, forces and footholds to 1e-8, the same cost, no kinematic violation.
     EXPECT_NEAR(sa.cost, sb.cost, 1e-12 * sa.cost);
     EXPECT_LE(kinematicViolation(f, sb), 1e-9);

@@ -23,6 +23,10 @@ std::string variantName(Variant v);
 /// The footstep heuristic's form (eq. 11): the authors' code, or the paper as printed (docs/wbc.md).
 enum class Heuristic { Code, Paper };
 
+/// When plans are held above z* − height_drop (CentroidalFormulation::heightBounded): auto when the
+/// kinematic limit cannot be met standing at the reference height, or always, or never (the default).
+enum class HeightBound { Auto, On, Off };
+
 /// Defaults in ocp/configs/default.yaml (kept equal by a test).
 /// Every parameter of the centroidal OCP (the paper's values by default; `../shared` is not read: the
 /// values are written here). Units SI; forces in N.
@@ -42,6 +46,11 @@ struct OcpConfig {
   double heuristicGain = 0.03;    ///< k of the footstep heuristic (eq. 11)
   double heuristicClamp = 0.25;   ///< |foothold − shoulder| bound of the heuristic per axis (m)
   double footholdHeight = 0.0155; ///< z of a foothold: the foot frame (sphere centre) on flat ground (m)
+  /// The height bound z ≥ z* − height_drop (m): the centroidal model would otherwise meet a kinematic
+  /// limit by crouching, which the knees cannot follow. `height_bound` says when it holds (docs/ocp.md).
+  HeightBound heightBound = HeightBound::Off;
+  double heightDrop = 0.03;
+  double heightWeight = 1e4;      ///< DDP penalty on the height bound (m⁻²); not from the paper
 
   template <class V>
   void fields(V& v) {
@@ -60,6 +69,9 @@ struct OcpConfig {
     v("heuristic_gain", heuristicGain);
     v("heuristic_clamp", heuristicClamp);
     v("foothold_height", footholdHeight);
+    v("height_bound", heightBound);
+    v("height_drop", heightDrop);
+    v("height_weight", heightWeight);
   }
   void validate() const {
     require(dt > 0.0 && dt <= 0.1, "dt", dt, "in (0, 0.1] s");
@@ -67,9 +79,10 @@ struct OcpConfig {
     require(mu > 0.0 && std::isfinite(mu), "mu", mu, "> 0");
     require(fzMin >= 0.0 && fzMin < fzMax, "fz_min", fzMin, ">= 0 and below fz_max");
     require(kinematicLimit > 0.0, "kinematic_limit", kinematicLimit, "> 0");
+    require(heightDrop > 0.0 && heightDrop <= 1.0, "height_drop", heightDrop, "in (0, 1] m");
     require((stateWeights.array() >= 0.0).all(), "state_weights", "all >= 0");
     for (auto [k, w] : {std::pair{"force_weight", forceWeight}, {"friction_weight", frictionWeight},
-                        {"kinematic_weight", kinematicWeight}, {"foothold_weight", footholdWeight},
+                        {"kinematic_weight", kinematicWeight}, {"foothold_weight", footholdWeight}, {"height_weight", heightWeight},
                         {"heuristic_gain", heuristicGain}, {"heuristic_clamp", heuristicClamp}}) {
       require(std::isfinite(w) && w >= 0.0, k, w, ">= 0");
     }
@@ -129,6 +142,11 @@ template <>
 struct robot::config::EnumNames<ocp::Heuristic> {
   static constexpr std::pair<ocp::Heuristic, const char*> table[] = {{ocp::Heuristic::Code, "code"},
                                                                     {ocp::Heuristic::Paper, "paper"}};
+};
+template <>
+struct robot::config::EnumNames<ocp::HeightBound> {
+  static constexpr std::pair<ocp::HeightBound, const char*> table[] = {
+      {ocp::HeightBound::Auto, "auto"}, {ocp::HeightBound::On, "on"}, {ocp::HeightBound::Off, "off"}};
 };
 template <>
 struct robot::config::EnumNames<ocp::SolveClock> {

@@ -83,14 +83,17 @@ struct DdpSettings {
 struct AlPenalty {
   double friction = 1.0;   ///< friction rows (N): objective units per N²
   double kinematic = 1.0;  ///< kinematic rows (m²): objective units per m⁴
+  double height = 1.0;     ///< height rows (m): objective units per m²
   template <class V>
   void fields(V& v) {
     v("friction", friction);
     v("kinematic", kinematic);
+    v("height", height);
   }
   void validate() const {
     require(std::isfinite(friction) && friction > 0.0, "friction", friction, "> 0 and finite");
     require(std::isfinite(kinematic) && kinematic > 0.0, "kinematic", kinematic, "> 0 and finite");
+    require(std::isfinite(height) && height > 0.0, "height", height, "> 0 and finite");
   }
 };
 
@@ -123,16 +126,16 @@ struct AlDdpSettings {
   /// (not below stationarity_tolerance): the multipliers move once the inner solve is that stationary.
   double innerTolerance = 1e-4;
   double violationTolerance = 1e-7;        ///< on |max(g, −λ/ρ)| per row (N for friction, m² for kinematic rows)
-  AlPenalty penaltyInit{10.0, 1e2};        ///< ρ at a cold start
+  AlPenalty penaltyInit{10.0, 1e2, 1e3};   ///< ρ at a cold start
   /// ρ_max: larger ones leave the inner Newton steps badly scaled (the line search then stalls)
-  AlPenalty penaltyMax{1e4, 1e4};
+  AlPenalty penaltyMax{1e4, 1e4, 1e6};
   double penaltyGrowth = 10.0;
   double progress = 0.25;                  ///< the violation a family must reach relative to its last outer iteration
-  /// λ_max: above every multiplier of a reachable row (objective units per N, per m²). The kinematic
-  /// cap equals Ipopt's elastic_weight, so both give the same least-violating plan's ℓ1 weight; the
-  /// friction rows, exact in Ipopt's elastic mode, get a cap no plan reaches (a least-violating plan
-  /// leans on them with multipliers far above their usual ones).
-  AlPenalty multiplierMax{1e8, 1e4};
+  /// λ_max: above every multiplier of a reachable row (objective units per N, per m², per m). The
+  /// kinematic and height caps equal Ipopt's elastic_weight and height_elastic_weight, so both give the
+  /// same least-violating plan's ℓ1 weights; the friction rows, exact in Ipopt's elastic mode, get a cap
+  /// no plan reaches (a least-violating plan leans on them with multipliers far above their usual ones).
+  AlPenalty multiplierMax{1e8, 1e4, 2e4};
 
   template <class V>
   void fields(V& v) {
@@ -167,6 +170,7 @@ struct AlDdpSettings {
             ">= penalty_init.friction");
     require(penaltyMax.kinematic >= penaltyInit.kinematic, "penalty_max.kinematic", penaltyMax.kinematic,
             ">= penalty_init.kinematic");
+    require(penaltyMax.height >= penaltyInit.height, "penalty_max.height", penaltyMax.height, ">= penalty_init.height");
   }
 };
 

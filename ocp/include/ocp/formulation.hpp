@@ -26,14 +26,17 @@ struct StepSpec {
 
 /// Multiplier estimates λ ≥ 0 of one node's inequality rows (augmented-Lagrangian DDP), by foot so
 /// that they shift across MPC updates with the feet: the 6 friction rows of a stance foot (the order of
-/// CentroidalFormulation::frictionMatrix) and its kinematic row. Entries of feet without the row are 0.
+/// CentroidalFormulation::frictionMatrix) and its kinematic row; the node's height row. Entries of feet
+/// without the row are 0.
 struct NodeMultipliers {
   std::array<Eigen::Matrix<double, 6, 1>, kFeet> friction{};
   Eigen::Vector4d kinematic = Eigen::Vector4d::Zero();
-  bool kinematicRows = true;  ///< false at node 0, whose state is the fixed x0 (the rows are constants)
+  double height = 0.0;
+  bool stateRows = true;  ///< false at node 0, whose state is the fixed x0 (its kinematic and height rows are constants)
   void setZero() {
     for (auto& f : friction) f.setZero();
     kinematic.setZero();
+    height = 0.0;
   }
 };
 
@@ -99,6 +102,16 @@ class CentroidalFormulation {
   /// (both ADDED, scaled by `scale`, into the buffers given).
   double kinematic(const NodeSpec& node, int foot, const Eigen::Ref<const StateVector>& x, double scale,
                    StateVector* grad, MatrixXX* hess) const;
+  /// Height bound of the node: c = z* − height_drop − p_z ≤ 0 (m). Linear: ∇c = −e_z, ∇²c = 0.
+  double height(const NodeSpec& node, const Eigen::Ref<const StateVector>& x) const {
+    return node.xref[2] - config_.heightDrop - x[2];
+  }
+  /// Whether the height rows hold (the transcriptions have them, their penalties and terms are nonzero):
+  /// height_bound on; or auto and d_lim below standingReach(), where any plan meeting the limit crouches.
+  bool heightBounded() const { return heightBounded_; }
+  /// The least ‖shᵢ − rᵢ‖ of a stance foot with the CoM at the reference height: its foothold under its
+  /// shoulder, the distance straight down (m).
+  double standingReach() const;
 
   // ---- penalty form (the paper's DDP): w Σ (row⁺)², Gauss–Newton Hessians ----
 
@@ -106,6 +119,8 @@ class CentroidalFormulation {
                          MatrixUU* Huu) const;
   double kinematicPenalty(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, StateVector* gx,
                           MatrixXX* Hxx) const;
+  double heightPenalty(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, StateVector* gx,
+                       MatrixXX* Hxx) const;
 
   // ---- augmented-Lagrangian form (the constrained DDP): rows g ≤ 0 with multipliers λ ≥ 0, penalty
   // ρ and cap λ_max enter as the PHR term ψ = (max(0, λ + ρ g)² − λ²) / (2ρ) while λ + ρ g ≤ λ_max,
@@ -117,9 +132,12 @@ class CentroidalFormulation {
   /// ψ of the friction rows of the stance feet (λ: m.friction).
   double frictionAugmented(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u, const NodeMultipliers& m,
                            double rho, double cap, ControlVector* gu, MatrixUU* Huu) const;
-  /// ψ of the kinematic rows of the stance feet (λ: m.kinematic; none when !m.kinematicRows).
+  /// ψ of the kinematic rows of the stance feet (λ: m.kinematic; none when !m.stateRows).
   double kinematicAugmented(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, const NodeMultipliers& m,
                             double rho, double cap, StateVector* gx, MatrixXX* Hxx) const;
+  /// ψ of the height row (λ: m.height; none when !m.stateRows).
+  double heightAugmented(const NodeSpec& node, const Eigen::Ref<const StateVector>& x, const NodeMultipliers& m,
+                         double rho, double cap, StateVector* gx, MatrixXX* Hxx) const;
   /// The rows' values g (by foot; 0 for feet without them), for the multiplier updates and the stopping test.
   void frictionRows(const NodeSpec& node, const Eigen::Ref<const ControlVector>& u,
                     std::array<Eigen::Matrix<double, 6, 1>, kFeet>& g) const;
@@ -133,6 +151,7 @@ class CentroidalFormulation {
   RobotConstants robot_;
   Variant variant_;
   Matrix3 inertiaInverseBody_;
+  bool heightBounded_ = false;
   Eigen::Matrix<double, kFrictionRows, 3> frictionC_;
   Eigen::Matrix<double, kFrictionRows, 1> frictionB_;
 };

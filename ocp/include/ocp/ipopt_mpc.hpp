@@ -38,15 +38,31 @@ struct IpoptSettings {
   /// too far from where the base can be) gives the least-violating plan instead of "infeasible", and the
   /// hard-constrained plan whenever one exists (elastic_weight is above the rows' multipliers). The
   /// friction pyramid stays exact (variable bounds), and the f_z bounds need no slack: with the CoM free to
-  /// fall they never make the problem infeasible. "hard": no slack, for studies.
+  /// fall they never make the problem infeasible. Where the height bound holds
+  /// (CentroidalFormulation::heightBounded) its rows get slacks too, weighted heightElasticWeight: a CoM
+  /// measured below the bound cannot make a plan infeasible.
+  /// "hard": no slack, for studies.
   std::string constraints = "elastic";
   double elasticWeight = 1e4;  ///< ρ, objective units per m² of kinematic violation
+  /// ρ_h of the height rows' slacks, objective units per m: above what the kinematic slacks gain from a
+  /// crouch (ρ Σᵢ 2 (shᵢ − rᵢ)_z: 8e3 per m on two stance feet, 1.6e4 on four), so that a least-violating
+  /// plan does not crouch; no larger, as Ipopt scales its objective by the largest gradient entry.
+  double heightElasticWeight = 2e4;
   bool warmStart = true;    ///< start from the previous solution shifted, primal and dual
   double seedMuInit = 1e-7;  ///< the barrier a seeded start begins with (IpoptMpc::seed)
   /// A solve stopped by its deadline whose last iterate violates no constraint by more than this (Ipopt's
-  /// inf_pr: dynamics, friction, kinematics) is a plan: feasible, if not yet optimal (status
-  /// "feasible-at-deadline"); 0: never. Either way the stopped iterate seeds the next warm start.
+  /// inf_pr: dynamics defects in m, rad, m/s, rad/s; f_z bounds in N; kinematic rows in m²) is a plan:
+  /// feasible, if not yet optimal (status "feasible-at-deadline"); 0: never. Either way the stopped
+  /// iterate seeds the next warm start. (1e-4, 0.2 mm at d_lim, is the least-violation profile's:
+  /// docs/ipopt.md.)
   double feasibleAtDeadline = 1e-6;
+  /// A warm start raises an elastic slack that its shift left below its row's value, its duals kept (the
+  /// least-violation profile: at an unreachable limit the solves at each touchdown fell from 25–30
+  /// iterations to 12).
+  bool liftWarmSlacks = false;
+  /// A recovery start may follow a plan that used its elastic slacks. Off by default: without the height
+  /// bound such recovered plans crouch (the least-violation profile turns both on).
+  bool recoverAfterLeastViolation = false;
   std::map<std::string, std::string> options = {
       {"tol", "1e-6"}, {"max_iter", "100"}, {"mu_strategy", "monotone"}, {"hessian_approximation", "exact"},
       {"linear_solver", "ldlt"}, {"print_level", "0"}, {"sb", "yes"},
@@ -61,11 +77,11 @@ struct IpoptSettings {
   /// A recovery start: a warm start after a disturbance, where the previous plan's active set is likely
   /// wrong (a push, a foot landing early or late). Taken when the measured x0 is off the previous plan's
   /// state at this time by more than `recovery_deviation` in the base's linear velocity (∞-norm, m/s;
-  /// 0: never), unless that plan used its elastic slacks (an unreachable limit: see ipopt_mpc.cpp).
-  /// `recovery_options` are then applied on top of `warm_options`: a larger barrier and bound pushes, which let the iterate leave the old active set instead of crawling along its
-  /// boundary. Their keys must be keys of `warm_options` (so that the next warm start sets them back).
-  /// 0.05 m/s: chosen on the pushes of the hybrid-push-tuning sweep, the threshold with the most updates
-  /// after a push planned within the budget (docs/controller.md, docs/perf-notes.md).
+  /// 0: never), unless that plan used its elastic slacks and recoverAfterLeastViolation is off.
+  /// `recovery_options` are then applied on top of `warm_options`: a larger barrier and bound pushes,
+  /// which let the iterate leave the old active set instead of crawling along its boundary. Their keys
+  /// must be keys of `warm_options` (so that the next warm start sets them back). 0.05 m/s: chosen on the
+  /// pushes of the hybrid-push-tuning sweep (docs/controller.md, docs/perf-notes.md).
   double recoveryDeviation = 0.05;
   std::map<std::string, std::string> recoveryOptions = {
       {"mu_init", "1e-4"},
@@ -90,9 +106,12 @@ struct IpoptSettings {
     v("time_model", timeModel);
     v("constraints", constraints);
     v("elastic_weight", elasticWeight);
+    v("height_elastic_weight", heightElasticWeight);
     v("warm_start", warmStart);
     v("seed_mu_init", seedMuInit);
     v("feasible_at_deadline", feasibleAtDeadline);
+    v("lift_warm_slacks", liftWarmSlacks);
+    v("recover_after_least_violation", recoverAfterLeastViolation);
     v("options", options);
     v("warm_options", warmOptions);
     v("recovery_deviation", recoveryDeviation);
@@ -105,6 +124,8 @@ struct IpoptSettings {
     robot::config::require(constraints == "elastic" || constraints == "hard", "constraints", constraints,
                            "'elastic' or 'hard'");
     robot::config::require(elasticWeight > 0.0 && elasticWeight <= 1e12, "elastic_weight", elasticWeight, "in (0, 1e12]");
+    robot::config::require(heightElasticWeight > 0.0 && heightElasticWeight <= 1e12, "height_elastic_weight",
+                           heightElasticWeight, "in (0, 1e12]");
     const auto solver = options.find("linear_solver");
     // (required: without it Ipopt would pick its own, and the lock below could not know it is MUMPS)
     robot::config::require(solver != options.end() && (solver->second == "ldlt" || solver->second == "mumps"),

@@ -98,10 +98,13 @@ class DdpMpc final : public CentroidalMpc {
   void store();
   DdpResult solveConstrained(bool cold, std::chrono::steady_clock::time_point start);
   // the rows' violation |max(g, −λ/ρ)| by family and (update) λ ← min(cap, max(0, λ + ρ g));
-  // `…Violated`: a row has g > tolerance; `…BelowCap`: such a row's updated multiplier is below its cap
+  // `violated`: a row has g > tolerance; `belowCap`: such a row's updated multiplier is below its cap
+  struct FamilyViolation {
+    double worst = 0.0;
+    bool violated = false, belowCap = false;
+  };
   struct Violation {
-    double friction = 0.0, kinematic = 0.0;
-    bool kinematicViolated = false, kinematicBelowCap = false, frictionBelowCap = false;
+    FamilyViolation friction, kinematic, height;
   };
   Violation violation(bool update);
 
@@ -135,17 +138,18 @@ class DdpMpc final : public CentroidalMpc {
   AlPenalty rho_;
   AlPenalty lastViolation_;  // of the last outer iteration (carried across updates)
   struct {
-    bool friction = false, kinematic = false;
+    bool friction = false, kinematic = false, height = false;
   } grew_;  // ρ grew in this update
 };
 
-/// The largest violation of the friction pyramid and f_z bounds by the forces of a solution (N), and of
-/// the kinematic limit by its states and footholds (m², nodes 1..N).
+/// The largest violation of the friction pyramid and f_z bounds by the forces of a solution (N), of
+/// the kinematic limit by its states and footholds (m², nodes 1..N), and of the height bound (m, nodes 1..N).
 double frictionViolation(const CentroidalFormulation& f, const MpcSolution& s);
 double kinematicViolation(const CentroidalFormulation& f, const MpcSolution& s);
-/// An ok plan with neither violation: what the controller starts Ipopt from (IpoptMpc::seed).
+double heightViolation(const CentroidalFormulation& f, const MpcSolution& s);
+/// An ok plan with no violation: what the controller starts Ipopt from (IpoptMpc::seed).
 inline bool meetsHardConstraints(const CentroidalFormulation& f, const MpcSolution& s) {
-  return s.ok && frictionViolation(f, s) <= 0.0 && kinematicViolation(f, s) <= 0.0;
+  return s.ok && frictionViolation(f, s) <= 0.0 && kinematicViolation(f, s) <= 0.0 && heightViolation(f, s) <= 0.0;
 }
 
 }  // namespace ocp

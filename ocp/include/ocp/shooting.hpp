@@ -6,7 +6,7 @@
 namespace ocp {
 
 /// A running node: dynamics eq. 16; cost ℓ_x + ℓ_f + ℓ_r + the penalties ℓ_K (friction pyramid and
-/// f_z bounds) and ℓ_kin (kinematic limit), or, with multipliers set (the constrained DDP), the same
+/// f_z bounds), ℓ_kin (kinematic limit) and ℓ_h (height bound), or, with multipliers set (the constrained DDP), the same
 /// rows' augmented-Lagrangian terms ψ in place of the penalties.
 class CentroidalRunningModel final : public ActionModel {
  public:
@@ -33,7 +33,7 @@ class CentroidalRunningModel final : public ActionModel {
   const AlPenalty *rho_ = nullptr, *cap_ = nullptr;
 };
 
-/// The terminal node: ℓ_x + ℓ_kin (or its augmented term) + ℓ_r at the node spec of node N (no control).
+/// The terminal node: ℓ_x + ℓ_kin + ℓ_h (or their augmented terms) + ℓ_r at the node spec of node N (no control).
 class CentroidalTerminalModel final : public ActionModel {
  public:
   explicit CentroidalTerminalModel(const CentroidalFormulation& f) : f_(f) {}

@@ -154,8 +154,11 @@ class Reader {
 
   void finish() const {
     if (!node_ || node_.IsNull()) return;
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
+      // (YAML forbids it; yaml-cpp keeps both and a lookup reads the first: the second would be ignored)
+      if (!seen.insert(key).second) throw ConfigError("key '" + join(path_, key) + "' appears twice");
       if (!known_.count(key)) {
         std::string list;
         for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
@@ -183,8 +186,10 @@ class Reader {
       // an open set of keys (e.g. a solver's own option names), checked by whoever applies them. It
       // merges into the defaults key by key; a null value (`key: ~`) removes a default key.
       if (!node.IsMap()) throw ConfigError("key '" + path + "': expected a mapping");
+      std::set<std::string> seen;
       for (const auto& kv : node) {
         const std::string key = kv.first.as<std::string>();
+        if (!seen.insert(key).second) throw ConfigError("key '" + join(path, key) + "' appears twice");
         if (kv.second.IsNull()) {
           value.erase(key);
           continue;
