@@ -54,7 +54,10 @@ struct IpoptMpc::Impl {
     std::vector<FootVectors> r;
     std::vector<std::array<Eigen::Vector4d, kFeet>> w, zW;  // ray weights of the forces and their bound multipliers
     std::vector<std::array<double, kFeet>> lamFz, lamKin, slack, zSlack;
-    std::vector<Eigen::Vector3d> height;  // the height row: λ, its slack, the slack's bound multiplier
+    struct HeightRow {
+      double lambda = 0.0, slack = 0.0, zSlack = 0.0;  // its multiplier, its slack, the slack's bound multiplier
+    };
+    std::vector<HeightRow> height;
     std::vector<Contacts> contacts, touchdown;
     double maxSlack = 0.0;  // the largest elastic slack of the plan (m² or m)
   } prev;
@@ -133,8 +136,9 @@ struct IpoptMpc::Impl {
         }
       }
       if (p.rowHeight(k) >= 0 && k + 1 <= N) {
-        p.lambda[p.rowHeight(k)] = prev.height[k + 1][0];
-        if (p.varHeightSlack(k) >= 0) p.x[p.varHeightSlack(k)] = prev.height[k + 1][1], p.zL[p.varHeightSlack(k)] = prev.height[k + 1][2];
+        const Previous::HeightRow& h = prev.height[k + 1];
+        p.lambda[p.rowHeight(k)] = h.lambda;
+        if (p.varHeightSlack(k) >= 0) p.x[p.varHeightSlack(k)] = h.slack, p.zL[p.varHeightSlack(k)] = h.zSlack;
       }
     }
     // A row the shifted point violates beyond its slack (a node new to the horizon, a foot that landed
@@ -209,7 +213,7 @@ struct IpoptMpc::Impl {
       if (p.rowHeight(k) >= 0) {
         const int v = p.varHeightSlack(k);
         prev.height[k] = {p.lambda[p.rowHeight(k)], v >= 0 ? p.x[v] : 0.0, v >= 0 ? p.zL[v] : 0.0};
-        prev.maxSlack = std::max(prev.maxSlack, prev.height[k][1]);
+        prev.maxSlack = std::max(prev.maxSlack, prev.height[k].slack);
       }
       if (k < N) {
         for (int j = 0; j < 12; ++j) prev.lamDyn[k][j] = p.lambda[p.rowDynamics(k) + j];

@@ -227,6 +227,7 @@ TEST(ClosedLoop, WhereIpoptMissesEveryUpdateTheHybridWalksAsDdpAlone) {
 // By default Ipopt's least-violating plans would crouch, and a robot that takes them up falls (the knee at
 // its limit within 0.3 s). So no recovery start follows a plan that used its elastic slacks: the warm
 // starts stop at their budget, and the walk runs on the DDP fallback.
+namespace {
 WalkConfig unreachableLimitWalk() {
   WalkConfig config;
   config.scenario = "custom";
@@ -236,6 +237,7 @@ WalkConfig unreachableLimitWalk() {
   config.controller.ocp.kinematicLimit = 0.16;
   return config;
 }
+}  // namespace
 
 TEST(ClosedLoop, AtAnUnreachableKinematicLimitTheHybridWalksOnItsFallback) {
   const WalkSummary s = walk(unreachableLimitWalk(), "unreachable-limit");

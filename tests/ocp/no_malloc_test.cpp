@@ -61,3 +61,18 @@ TEST(NoMalloc, ConstrainedDdpUpdatesDoNotAllocate) {
     EXPECT_GT(c.outer, 0) << variantName(v);  // the multipliers moved
   }
 }
+
+// The same with the height bound held and binding (d_lim 0.2 m, below the standing reach: the plans go
+// down to the bound), the penalty DDP and the constrained DDP with its third row family.
+TEST(NoMalloc, UpdatesWithTheHeightBoundDoNotAllocate) {
+  OcpConfig bounded;
+  bounded.heightBound = HeightBound::On;
+  bounded.kinematicLimit = 0.2;
+  const CentroidalFormulation f(bounded, soloConstants(), Variant::Footsteps);
+  DdpMpc penalty(f, DdpSettings{}), constrained(f, DdpSettings{}, AlDdpSettings{});
+  const Counted p = countAllocations(penalty, f, {1.0, 0.0, 0.0}, 0.03);
+  const Counted c = countAllocations(constrained, f, {1.0, 0.0, 0.0}, 0.03);
+  EXPECT_EQ(p.allocations, 0);
+  EXPECT_EQ(c.allocations, 0);
+  EXPECT_GT(c.outer, 0);  // the multipliers moved
+}
